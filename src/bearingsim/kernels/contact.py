@@ -30,47 +30,67 @@ def compression(x, y, c, s, gamma, depth_j):
 @njit(cache=True, inline="always")
 def hertz_load(K, d):
     """Q_j = K·δ_j^1.5 of eq. (2) [N], zero without contact (λ_j of eq. (3)); K [N/m^1.5], δ_j [m]."""
-    if d > 0.0:
-        return K * d * math.sqrt(d)
-    return 0.0
+    dd = d if d > 0.0 else 0.0  # a select, not a branch, so the lane kernels vectorise it
+    return K * dd * math.sqrt(dd)
+
+
+@njit(cache=True, inline="always")
+def hertz_stiffness(K, d):
+    """∂Q_j/∂δ_j = 1.5 K δ_j^0.5 of eq. (2) [N/m] (Appendix C), zero without contact (eq. (3))."""
+    dd = d if d > 0.0 else 0.0
+    return 1.5 * K * math.sqrt(dd)
+
+
+@njit(cache=True, inline="always")
+def ball_force(x, y, c1, s1, cphi_j, sphi_j, K, gamma, depth_j):
+    """Ball j's term (Q_j cos θ_j, Q_j sin θ_j) [N] of eq. (2) at displacement (x, y) [m]: zero without
+    contact (λ_j of eq. (3)), so adding it unconditionally is the sum over the loaded balls. The scalar
+    :func:`contact_force` and the lane kernels (:mod:`.lanes`) both sum these terms in ball order."""
+    c, s = ball_angle(c1, s1, cphi_j, sphi_j)
+    q = hertz_load(K, compression(x, y, c, s, gamma, depth_j))
+    return q * c, q * s
+
+
+@njit(cache=True, inline="always")
+def ball_force_tangent(x, y, c1, s1, cphi_j, sphi_j, K, gamma, depth_j):
+    """Ball j's terms of eq. (2) and of the tangent stiffness of eqs. (C.2)–(C.4): (Q_j c, Q_j s, w c², w c s,
+    w s²) with (c, s) = (cos θ_j, sin θ_j) and w = ∂Q_j/∂δ_j [N/m]; all zero without contact."""
+    c, s = ball_angle(c1, s1, cphi_j, sphi_j)
+    d = compression(x, y, c, s, gamma, depth_j)
+    q = hertz_load(K, d)
+    w = hertz_stiffness(K, d)  # the compiler shares the square root with hertz_load
+    return q * c, q * s, w * c * c, w * c * s, w * s * s
 
 
 @njit(cache=True, inline="always")
 def contact_force(x, y, c1, s1, cphi, sphi, K, gamma, depth):
     """(f_x, f_y) of eq. (2) [N] at displacement (x, y) [m], ball 1 at (cos θ_1, sin θ_1), per-ball extra
-    clearance ``depth`` [m]."""
+    clearance ``depth`` [m]: the sum of :func:`ball_force` over the balls, in ball order."""
     fx = 0.0
     fy = 0.0
     for j in range(cphi.size):
-        c, s = ball_angle(c1, s1, cphi[j], sphi[j])
-        d = compression(x, y, c, s, gamma, depth[j])
-        if d > 0.0:  # eq. (3): λ_j
-            q = hertz_load(K, d)
-            fx += q * c
-            fy += q * s
+        qc, qs = ball_force(x, y, c1, s1, cphi[j], sphi[j], K, gamma, depth[j])
+        fx += qc
+        fy += qs
     return fx, fy
 
 
 @njit(cache=True, inline="always")
 def contact_force_tangent(x, y, c1, s1, cphi, sphi, K, gamma, depth):
     """(f_x, f_y) of eq. (2) [N] and the tangent stiffness k_xx, k_xy, k_yy = ∂f/∂(x, y) [N/m] of Appendix C
-    (eqs. (C.2)–(C.4) times −m): ∂Q_j/∂δ_j = 1.5 K δ_j^0.5."""
+    (eqs. (C.2)–(C.4) times −m): the sums of :func:`ball_force_tangent` over the balls, in ball order."""
     fx = 0.0
     fy = 0.0
     kxx = 0.0
     kxy = 0.0
     kyy = 0.0
     for j in range(cphi.size):
-        c, s = ball_angle(c1, s1, cphi[j], sphi[j])
-        d = compression(x, y, c, s, gamma, depth[j])
-        if d > 0.0:
-            q = hertz_load(K, d)
-            fx += q * c
-            fy += q * s
-            w = 1.5 * K * math.sqrt(d)  # ∂Q_j/∂δ_j (the compiler shares the square root with hertz_load)
-            kxx += w * c * c
-            kxy += w * c * s
-            kyy += w * s * s
+        qc, qs, wcc, wcs, wss = ball_force_tangent(x, y, c1, s1, cphi[j], sphi[j], K, gamma, depth[j])
+        fx += qc
+        fy += qs
+        kxx += wcc
+        kxy += wcs
+        kyy += wss
     return fx, fy, kxx, kxy, kyy
 
 

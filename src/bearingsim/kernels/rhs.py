@@ -53,15 +53,20 @@ def _rotor_derivative(U, c1, s1, cu, su, prm, cphi, sphi, depth):
 @njit(cache=True, inline="always")
 def _rotor_tangent(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, dP):
     fx, fy, kxx, kxy, kyy = contact_force_tangent(U[0], U[1], c1, s1, cphi, sphi, prm.K, prm.gamma, depth)
-    im = 1.0 / prm.mass
-    cd = prm.damping
     for j in range(P.shape[1]):
-        dP[0, j] = P[2, j]
-        dP[1, j] = P[3, j]
-        dP[2, j] = -(kxx * P[0, j] + kxy * P[1, j]) * im - cd * im * P[2, j]
-        dP[3, j] = -(kxy * P[0, j] + kyy * P[1, j]) * im - cd * im * P[3, j]
+        dP[0, j], dP[1, j], dP[2, j], dP[3, j] = rotor_tangent_column(P[0, j], P[1, j], P[2, j], P[3, j], kxx, kxy,
+                                                                      kyy, prm)  # fmt: skip
     ax, ay = acceleration(U, fx, fy, cu, su, prm)
     return (U[2], U[3], ax, ay)
+
+
+@njit(cache=True, inline="always")
+def rotor_tangent_column(p0, p1, p2, p3, kxx, kxy, kyy, prm):
+    """A(t)·φ of eq. (C.1) for one column φ = (p0, p1, p2, p3) of Φ, from the tangent stiffness k_xx, k_xy,
+    k_yy [N/m] of eqs. (C.2)–(C.4): (φ_2, φ_3, −(k_xx φ_0 + k_xy φ_1)/m − c φ_2/m, −(k_xy φ_0 + k_yy φ_1)/m − c φ_3/m)."""
+    im = 1.0 / prm.mass
+    cd = prm.damping
+    return p2, p3, -(kxx * p0 + kxy * p1) * im - cd * im * p2, -(kxy * p0 + kyy * p1) * im - cd * im * p3
 
 
 # --- the structural path (docs/sensor_model.md §1, eqs. (S1)–(S6)) -------------------------------------------
