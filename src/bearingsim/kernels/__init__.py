@@ -7,7 +7,8 @@
 - :mod:`.rhs` — the right-hand side of eqs. (5)–(6) / (17) and its Jacobian (C.1);
 - :mod:`.steppers` — one RK4 step (with the variational equations on request), one Newmark step;
 - :mod:`.drivers` — the one step-splitting segment loop, and the largest Lyapunov exponent;
-- :mod:`.batch` — many runs in parallel;
+- :mod:`.lanes` — sweeps: runs side by side in vectorised lanes, each with its own events (RK4, 2-DOF);
+- :mod:`.batch` — many runs in parallel, one per thread (Newmark, the structural path, speed profiles);
 - :mod:`.problem` — the boundary: Problem, ProblemBatch, Options.
 """
 

@@ -1,4 +1,5 @@
-"""Many runs at once (one thread per run, ``prange``): row i of every array is run i. Each run calls the same
+"""Many runs at once (one thread per run, ``prange``): row i of every array is run i. Used where the lane
+kernels of :mod:`.lanes` do not apply (Newmark, the structural path, speed profiles). Each run calls the same
 driver as a single run with its own parameters, so a run's numbers do not depend on the thread count, on
 which runs share a batch, or on the batch size."""
 
@@ -8,7 +9,7 @@ import math
 
 from numba import njit, prange
 
-from .drivers import integrate, integrate_lyapunov, largest_lyapunov
+from .drivers import integrate, largest_lyapunov
 
 
 @njit(cache=True, inline="always")
@@ -71,15 +72,3 @@ def record_statistics(out_U, n_record, stats):
         stats[i, 2] = sy / n
         stats[i, 3] = math.sqrt(max(svx2 / n - (svx / n) ** 2, 0.0))
         stats[i, 4] = math.sqrt(max(svy2 / n - (svy / n) ** 2, 0.0))
-
-
-@njit(cache=True, parallel=True, nogil=True)
-def integrate_lyapunov_batch(U0, t0, dt, n_transient, n_record, renorm_every, save_from, P, balls, windows, n_win,
-                             options, out_t, out_U, counters, lam, status, fail_time):  # fmt: skip
-    """:func:`bearingsim.kernels.drivers.integrate_lyapunov` for every row: the saved states and λ1 [1/s] of
-    each run in one pass."""
-    for i in prange(U0.shape[0]):
-        lam[i], status[i], fail_time[i] = integrate_lyapunov(U0[i], t0, dt[i], n_transient[i], n_record[i],
-                                                             renorm_every[i], save_from[i], P[i], balls,
-                                                             _windows_of(i, windows, n_win), options, out_t[i],
-                                                             out_U[i], counters[i])  # fmt: skip

@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import speed_profile
 from ..errors import InputError
-from . import batch, contact, drivers, rhs, windows
+from . import batch, contact, drivers, lanes, rhs, windows
 from .layout import (C_EVENTS, C_NEWTON, C_NFEV, C_STEPS, C_SUBSTEPS, METHOD_NEWMARK, METHOD_RK4, N_COUNTERS,
                      N_PARAMS, N_PARAMS_STRUCTURE, N_STATE, N_STATE_STRUCTURE, P_DAMP, P_FU, P_GAMMA, P_K, P_MASS,
                      P_OMEGA, P_OMEGA_C, P_PED_MASS, P_THETA0, P_WX, P_WY, STATE_SCALE, STATE_SCALE_STRUCTURE,
@@ -314,11 +314,18 @@ class ProblemBatch:
             raise InputError("method 'newmark' is not implemented for the structural path; use method 'rk4'")
         if method != "rk4" and np.any(self.windows[7][:, 0] != 0.0):
             raise InputError(f"method = {method!r} does not support a speed profile; use 'rk4'")
-        out_t, out_U = np.empty((n, n_out)), np.empty((n, n_out, self.initial_state.shape[1]))
+        out_U = np.empty((n, n_out, self.initial_state.shape[1]))
         counters = np.zeros((n, N_COUNTERS), dtype=np.int64)
         status, fail_time = np.zeros(n, dtype=np.int64), np.zeros(n)
-        batch.integrate_batch(METHOD_CODES[method], self.initial_state, 0.0, np.asarray(dt, dtype=float),
-                              np.asarray(nsteps, dtype=np.int64), 1, np.asarray(save_from, dtype=np.int64),
+        dt, nsteps = np.asarray(dt, dtype=float), np.asarray(nsteps, dtype=np.int64)
+        if method == "rk4" and self.lane_ready:
+            lanes.integrate_lanes(lanes.lane_groups(nsteps), self.initial_state, 0.0, dt, nsteps,
+                                  np.asarray(save_from, dtype=np.int64), self.params, self.balls, self.windows,
+                                  self.n_win, options.packed(), out_U, counters, status, fail_time)  # fmt: skip
+            return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}
+        out_t = np.empty((n, n_out))
+        batch.integrate_batch(METHOD_CODES[method], self.initial_state, 0.0, dt, nsteps, 1,
+                              np.asarray(save_from, dtype=np.int64),
                               self.params, self.balls, self.windows, self.n_win, options.packed(), out_t, out_U,
                               counters, status, fail_time)  # fmt: skip
         return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}
@@ -334,15 +341,28 @@ class ProblemBatch:
                              "use bearingsim.stability.lyapunov_spectrum for one run")  # fmt: skip
         if np.any(self.windows[7][:, 0] != 0.0):
             raise InputError("a Lyapunov exponent needs a constant speed; a run has a speed profile")
-        out_t, out_U = np.empty((n, n_out)), np.empty((n, n_out, self.initial_state.shape[1]))
+        out_U = np.empty((n, n_out, self.initial_state.shape[1]))
         counters = np.zeros((n, N_COUNTERS), dtype=np.int64)
         lam, status, fail_time = np.full(n, np.nan), np.zeros(n, dtype=np.int64), np.zeros(n)
-        n_transient = np.asarray(n_transient, dtype=np.int64)
-        batch.integrate_lyapunov_batch(self.initial_state, 0.0, np.asarray(dt, dtype=float), n_transient,
-                                       np.asarray(n_record, dtype=np.int64), np.asarray(renorm_every, dtype=np.int64),
-                                       n_transient + 1, self.params, self.balls, self.windows, self.n_win,
-                                       options.packed(), out_t, out_U, counters, lam, status, fail_time)  # fmt: skip
+        self._lyapunov_lanes(dt, n_transient, n_record, renorm_every, n_out, options, out_U, counters, lam, status,
+                             fail_time)  # fmt: skip
         return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}, lam
+
+    @property
+    def lane_ready(self) -> bool:
+        """Whether the lane kernels (:mod:`.lanes`: RK4 of the 2-DOF model at constant speed) take this batch;
+        otherwise one thread per run (:mod:`.batch`). Both give the same numbers run for run."""
+        return self.params.ndim == 2 and not np.any(self.windows[7][:, 0] != 0.0)
+
+    def _lyapunov_lanes(self, dt, n_transient, n_record, renorm_every, n_out, options, out_U, counters, lam, status,
+                        fail_time):  # fmt: skip
+        """RK4 with one tangent vector in lanes, saving the n_out steps after the transient (none: n_out = 0)."""
+        n_transient, n_record = np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64)
+        lanes.integrate_lyapunov_lanes(lanes.lane_groups(n_transient + n_record), self.initial_state, 0.0,
+                                       np.asarray(dt, dtype=float), n_transient, n_record,
+                                       np.asarray(renorm_every, dtype=np.int64), n_transient + 1, self.params,
+                                       self.balls, self.windows, self.n_win, options.packed(), out_U, counters, lam,
+                                       status, fail_time)  # fmt: skip
 
     def largest_lyapunov(self, dt, n_transient, n_record, renorm_every, options: Options = DEFAULT_OPTIONS):
         """λ1 [1/s] of every run from t = 0 (see drivers.largest_lyapunov), its Status code and failure time [s]."""
@@ -350,6 +370,11 @@ class ProblemBatch:
             raise InputError("Lyapunov exponents need a constant speed; a run of this batch has a speed profile")
         n = self.size
         lam, status, fail_time = np.full(n, np.nan), np.zeros(n, dtype=np.int64), np.full(n, np.nan)
+        if self.lane_ready:
+            self._lyapunov_lanes(dt, n_transient, n_record, renorm_every, 0, options,
+                                 np.empty((n, 0, self.initial_state.shape[1])), np.zeros((n, N_COUNTERS), np.int64),
+                                 lam, status, fail_time)  # fmt: skip
+            return lam, status, fail_time
         batch.largest_lyapunov_batch(self.initial_state, 0.0, np.asarray(dt, dtype=float),
                                      np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64),
                                      np.asarray(renorm_every, dtype=np.int64), self.params, self.balls, self.windows,

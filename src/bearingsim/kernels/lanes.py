@@ -1,0 +1,417 @@
+"""Lanes: the batch driver for sweeps of the 2-DOF model by RK4 at constant speed, with runs stepped side by side
+so the compiler vectorises across them (issue 13).
+
+Runs are grouped in lanes of :data:`LANES`, sorted by their number of steps so a group's runs end together.
+A group's state is held as structure-of-arrays (row = variable, column = lane) and the ball loop of eq. (2)
+runs outside the lane loop, so the inner loop — ball angle, compression, Hertz load of every lane — is one
+vector instruction stream. Each lane keeps its own step dt, parameters, defect windows and event times: a
+step is taken by all lanes at once, and where a window of eq. (7) opens or closes inside a lane's step, that
+lane's step is split at the edge exactly as :func:`.drivers.drive` splits it, the other lanes being masked for
+the extra sub-step. The tangent vector of a Lyapunov sweep rides along in the same way (one column).
+
+**Identical to a single run.** Each lane does the arithmetic of the single-run driver in the same order:
+the same equation functions (:func:`.contact.ball_force` summed in ball order, :func:`.rhs.acceleration`,
+:func:`.layout.axpy` and :func:`.layout.rk4_combine` of the RK4 stages, :func:`.steppers.half_step_rotations`
+and the rotations of the stage angles, the same event functions of :mod:`.windows`), and IEEE arithmetic
+without fast-math, where a vector add, multiply, divide or square root rounds as its scalar form. Lanes
+never mix, so a run's numbers depend neither on which runs share its group nor on the thread count;
+``tests/test_lanes.py`` asserts the bit-identity with :func:`.drivers.integrate` and
+:func:`.drivers.integrate_lyapunov`. (The cosines and sines of the cage angle are computed once per sub-step
+and lane by libm, as in the single run; numba vectorises them only with Intel's SVML installed, which would
+change their last bit — the tests would then fail, not the results drift silently.)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .contact import ball_force, ball_force_tangent
+from .drivers import TINY_STEP
+from .layout import (C_EVENTS, C_NFEV, C_STEPS, C_SUBSTEPS, N_COUNTERS, P_DAMP, P_FU, P_GAMMA, P_K, P_MASS, P_OMEGA,
+                     P_OMEGA_C, P_THETA0, P_WX, P_WY, STATUS_OK, Params, axpy, rk4_combine,
+                     state_status)  # fmt: skip
+from .rhs import acceleration, rotor_tangent_column
+from .steppers import half_step_rotations, rotate
+from .windows import fire_events, open_windows, time_at_phase, update_depth
+
+#: Runs per lane group. The compiler vectorises the lane loops 4 wide and interleaves 4 (so 16 lanes fill one
+#: vector iteration; with 8 the lanes ran the scalar remainder loop: 0.5 of the 16-lane speed, measured).
+LANES = 16
+
+# Rows of a group's work array (variables × lanes).
+_X, _Y, _VX, _VY = 0, 1, 2, 3  # the state
+_S2, _S3, _S4 = 4, 8, 12  # the stage states 2–4 (4 rows each)
+_A1, _A2, _A3, _A4 = 16, 18, 20, 22  # the stage accelerations (ẍ, ÿ)
+_FX, _FY, _KXX, _KXY, _KYY = 24, 25, 26, 27, 28  # contact force and tangent stiffness of a stage
+_ANG = 29  # cage angles c0, s0, cm, sm, ce, se, then the unbalance's cu0, su0, cum, sum, cue, sue (12 rows)
+_H, _TC, _TB, _NEXT = 41, 45, 46, 47  # sub-step h, hh, h6, tiny (4 rows); current time; step end; next edge
+_P, _PT = 48, 52  # tangent Φ (4 rows) and its stage value Φ_t (4 rows)
+_K1 = 56  # tangent stage derivatives k1 … k4 (16 rows)
+_ROWS = 72
+
+
+@njit(cache=True, inline="always")
+def _lane_params(lp, r):
+    """Lane r's parameters as :data:`.layout.Params` from the group's (N_PARAMS × lanes) array."""
+    return Params(lp[P_MASS, r], lp[P_DAMP, r], lp[P_K, r], lp[P_GAMMA, r], lp[P_WX, r], lp[P_WY, r], lp[P_FU, r],
+                  lp[P_OMEGA, r], lp[P_OMEGA_C, r], lp[P_THETA0, r])  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _state(w, row, r):
+    return w[row, r], w[row + 1, r], w[row + 2, r], w[row + 3, r]
+
+
+@njit(cache=True, inline="always")
+def _put(w, row, r, U):
+    w[row, r], w[row + 1, r], w[row + 2, r], w[row + 3, r] = U[0], U[1], U[2], U[3]
+
+
+@njit(cache=True, inline="always")
+def _stage(w, row, ang, acc, lp, cphi, sphi, depth, lyap, prow, krow):
+    """Accelerations of eqs. (5)–(6) of every lane at the stage state in rows ``row`` … row+3, with the cage
+    angle in rows ``ang``, ang+1 and the unbalance's in ang+6, ang+7; into rows ``acc``, acc+1. With
+    ``lyap`` (not None), dΦ/dt = A Φ of the stage Φ in rows ``prow`` into rows ``krow`` (eq. (21))."""
+    for r in range(w.shape[1]):
+        w[_FX, r] = 0.0
+        w[_FY, r] = 0.0
+        w[_KXX, r] = 0.0
+        w[_KXY, r] = 0.0
+        w[_KYY, r] = 0.0
+    for j in range(cphi.size):  # eq. (2): the ball loop outside, the lanes inside (one vector stream)
+        cj, sj = cphi[j], sphi[j]
+        if lyap is not None:  # resolved at compile time, as in the steppers
+            for r in range(w.shape[1]):
+                qc, qs, wcc, wcs, wss = ball_force_tangent(w[row, r], w[row + 1, r], w[ang, r], w[ang + 1, r], cj, sj,
+                                                           lp[P_K, r], lp[P_GAMMA, r], depth[j, r])  # fmt: skip
+                w[_FX, r] += qc
+                w[_FY, r] += qs
+                w[_KXX, r] += wcc
+                w[_KXY, r] += wcs
+                w[_KYY, r] += wss
+        else:
+            for r in range(w.shape[1]):
+                qc, qs = ball_force(w[row, r], w[row + 1, r], w[ang, r], w[ang + 1, r], cj, sj, lp[P_K, r],
+                                    lp[P_GAMMA, r], depth[j, r])  # fmt: skip
+                w[_FX, r] += qc
+                w[_FY, r] += qs
+    for r in range(w.shape[1]):
+        prm = _lane_params(lp, r)
+        w[acc, r], w[acc + 1, r] = acceleration(_state(w, row, r), w[_FX, r], w[_FY, r], w[ang + 6, r],
+                                                w[ang + 7, r], prm)  # fmt: skip
+        if lyap is not None:
+            k = rotor_tangent_column(w[prow, r], w[prow + 1, r], w[prow + 2, r], w[prow + 3, r], w[_KXX, r],
+                                     w[_KXY, r], w[_KYY, r], prm)  # fmt: skip
+            _put(w, krow, r, k)
+
+
+@njit(cache=True, inline="always")
+def _rk4_lanes(w, lp, cphi, sphi, depth, lyap):
+    """One RK4 step of every lane over its own h (row _H) from its angles (rows _ANG…): the arithmetic of
+    :func:`.steppers.rk4_stages`, lane by lane; the new state into the stage-4 rows, Φ in place."""
+    _stage(w, _X, _ANG, _A1, lp, cphi, sphi, depth, lyap, _P, _K1)
+    for r in range(w.shape[1]):
+        U = _state(w, _X, r)
+        hh = w[_H + 1, r]
+        _put(w, _S2, r, axpy(U, hh, (U[2], U[3], w[_A1, r], w[_A1 + 1, r])))
+        if lyap is not None:
+            for i in range(4):
+                w[_PT + i, r] = w[_P + i, r] + hh * w[_K1 + i, r]
+    _stage(w, _S2, _ANG + 2, _A2, lp, cphi, sphi, depth, lyap, _PT, _K1 + 4)
+    for r in range(w.shape[1]):
+        U = _state(w, _X, r)
+        hh = w[_H + 1, r]
+        _put(w, _S3, r, axpy(U, hh, (w[_S2 + 2, r], w[_S2 + 3, r], w[_A2, r], w[_A2 + 1, r])))
+        if lyap is not None:
+            for i in range(4):
+                w[_PT + i, r] = w[_P + i, r] + hh * w[_K1 + 4 + i, r]
+    _stage(w, _S3, _ANG + 2, _A3, lp, cphi, sphi, depth, lyap, _PT, _K1 + 8)
+    for r in range(w.shape[1]):
+        U = _state(w, _X, r)
+        h = w[_H, r]
+        _put(w, _S4, r, axpy(U, h, (w[_S3 + 2, r], w[_S3 + 3, r], w[_A3, r], w[_A3 + 1, r])))
+        if lyap is not None:
+            for i in range(4):
+                w[_PT + i, r] = w[_P + i, r] + h * w[_K1 + 8 + i, r]
+    _stage(w, _S4, _ANG + 4, _A4, lp, cphi, sphi, depth, lyap, _PT, _K1 + 12)
+
+
+@njit(cache=True, inline="always")
+def _combine(w, r, lyap):
+    """Lane r's new state of the step (:func:`.layout.rk4_combine` of the four stage derivatives), and Φ."""
+    h6 = w[_H + 2, r]
+    U = _state(w, _X, r)
+    d1 = (U[2], U[3], w[_A1, r], w[_A1 + 1, r])
+    d2 = (w[_S2 + 2, r], w[_S2 + 3, r], w[_A2, r], w[_A2 + 1, r])
+    d3 = (w[_S3 + 2, r], w[_S3 + 3, r], w[_A3, r], w[_A3 + 1, r])
+    d4 = (w[_S4 + 2, r], w[_S4 + 3, r], w[_A4, r], w[_A4 + 1, r])
+    _put(w, _X, r, rk4_combine(U, h6, d1, d2, d3, d4))
+    if lyap is not None:
+        for i in range(4):
+            w[_P + i, r] += h6 * (w[_K1 + i, r] + 2.0 * w[_K1 + 4 + i, r] + 2.0 * w[_K1 + 8 + i, r] + w[_K1 + 12 + i, r])
+
+
+@njit(cache=True, inline="always")
+def _angles(w, r, t, rot, prm):
+    """The cage and unbalance angles of an RK4 step of lane r from t [s] (as :func:`.steppers.rk4_step`)."""
+    ch, sh, chu, shu = rot
+    a = prm.omega_c * t + prm.theta0
+    c0, s0 = math.cos(a), math.sin(a)
+    cm, sm = rotate(c0, s0, ch, sh)
+    ce, se = rotate(cm, sm, ch, sh)
+    w[_ANG, r], w[_ANG + 1, r], w[_ANG + 2, r], w[_ANG + 3, r], w[_ANG + 4, r], w[_ANG + 5, r] = c0, s0, cm, sm, ce, se
+    if prm.fu != 0.0:
+        cu0, su0 = math.cos(prm.omega * t), math.sin(prm.omega * t)
+        cum, sum_ = rotate(cu0, su0, chu, shu)
+        cue, sue = rotate(cum, sum_, chu, shu)
+    else:
+        cu0 = su0 = cum = sum_ = cue = sue = 0.0
+    w[_ANG + 6, r], w[_ANG + 7, r], w[_ANG + 8, r] = cu0, su0, cum
+    w[_ANG + 9, r], w[_ANG + 10, r], w[_ANG + 11, r] = sum_, cue, sue
+
+
+@njit(cache=True, inline="always")
+def _normalise(w, r):
+    """Lane r's Φ divided by its Euclidean norm (summed in row order, as drivers._normalise); returns the norm."""
+    ss = 0.0
+    for i in range(4):
+        ss += w[_P + i, r] ** 2
+    norm = math.sqrt(ss)
+    for i in range(4):
+        w[_P + i, r] = w[_P + i, r] / norm
+    return norm
+
+
+@njit(cache=True)
+def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, out_U, counters, status,
+              fail_time, lyap):  # fmt: skip
+    """Integrate the runs ``runs`` (LANES row indices of the batch arrays, −1 for an empty lane) side by side:
+    RK4 of eq. (17) from t0 [s] over each run's nsteps of its dt [s], split at its defect edges, saving each
+    step from save_from + 1 on into out_U[run] (as drivers.drive with save_every = 1), counters, Status and
+    failure time per run; with ``lyap`` = (n_transient, renorm_every, log_sum) (None: none, resolved at
+    compile time) also one tangent vector (from 0.5 in every component) renormalised after step n_transient
+    and every renorm_every steps, the logs of the norms after the transient summed into log_sum[run].
+
+    A step in which no running lane meets a defect edge is taken by all lanes at once, every loop over the
+    lanes free of branches (the common case); otherwise each lane takes the pieces :func:`.drivers.drive`
+    would, the lanes without a piece left being masked. An empty, finished or failed lane is computed along
+    (its numbers are never read), so the vector loops have one fixed length."""
+    cphi, sphi = balls
+    win_ball, win_rate, win_phase, win_half, win_depth, glob, offsets, profile = windows
+    max_disp = options[2]
+    Z = cphi.size
+    W = win_rate.shape[1]
+    n_out = out_U.shape[1]
+    w = np.zeros((_ROWS, LANES))
+    lp = np.empty((P.shape[1], LANES))
+    depth = np.zeros((Z, LANES))
+    depth_r = np.zeros((LANES, Z))
+    is_open = np.zeros((LANES, W), dtype=np.bool_)
+    next_ev = np.full((LANES, W), np.inf)
+    next_tau = np.full(LANES, np.inf)
+    rot_dt = np.empty((4, LANES))
+    dtl = np.empty(LANES)
+    tiny = np.empty(LANES)
+    active = np.zeros(LANES, dtype=np.bool_)
+    pending = np.zeros(LANES, dtype=np.bool_)
+    go = np.zeros(LANES, dtype=np.bool_)
+    split = np.zeros(LANES, dtype=np.bool_)
+    cnt = np.zeros((N_COUNTERS, LANES), dtype=np.int64)
+    first_save = np.zeros(LANES, dtype=np.int64)
+    iout = np.zeros(LANES, dtype=np.int64)
+    nst = np.zeros(LANES, dtype=np.int64)
+    next_renorm = np.zeros(LANES, dtype=np.int64)
+    n_max = 0
+    if lyap is not None:
+        n_transient, renorm_every, log_sum = lyap
+    for r in range(w.shape[1]):
+        real = runs[r] >= 0
+        i = runs[r] if real else runs[0]  # an empty lane computes a copy of the first, never kept
+        lp[:, r] = P[i]
+        prm = _lane_params(lp, r)
+        nw = n_win[i]
+        o, e, nt = open_windows(t0, win_rate[i, :nw], win_phase[i, :nw], win_half[i, :nw], offsets[i, :nw])
+        is_open[r, :nw] = o
+        next_ev[r, :nw] = e
+        next_tau[r] = nt
+        w[_NEXT, r] = time_at_phase(nt, profile[i])
+        update_depth(depth_r[r], is_open[r, :nw], win_ball[i, :nw], win_depth[i, :nw], glob[i])
+        depth[:, r] = depth_r[r]
+        _put(w, _X, r, (U0[i, 0], U0[i, 1], U0[i, 2], U0[i, 3]))
+        rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r] = half_step_rotations(dt[i], prm)
+        dtl[r] = dt[i]
+        tiny[r] = TINY_STEP * dt[i]
+        # drive()'s save countdown with save_every = 1: the state after step n is saved when n + 1 ≥ this.
+        first_save[r] = max(save_from[i], 1)
+        if lyap is not None:
+            for k in range(4):
+                w[_P + k, r] = 0.5
+            next_renorm[r] = n_transient[i]
+            if renorm_every[i] > 0 and n_transient[i] == 0:
+                _normalise(w, r)
+                next_renorm[r] = min(renorm_every[i], nsteps[i])
+        if not real:
+            continue
+        nst[r] = nsteps[i]
+        active[r] = nsteps[i] > 0
+        n_max = max(n_max, nsteps[i])
+        status[i] = STATUS_OK
+        fail_time[i] = np.nan
+        if lyap is not None:
+            log_sum[i] = 0.0
+        if save_from[i] == 0 and n_out > 0:
+            out_U[i, 0, :4] = U0[i, :4]
+            iout[r] = 1
+    for n in range(n_max):
+        edge = False
+        for r in range(w.shape[1]):
+            tc = t0 + n * dtl[r]
+            tb = t0 + (n + 1) * dtl[r]
+            h = tb - tc
+            w[_TC, r] = tc
+            w[_TB, r] = tb
+            w[_H, r] = h
+            w[_H + 1, r] = 0.5 * h
+            w[_H + 2, r] = h / 6.0
+            # drive() would split this step, or take a piece other than one whole step, or none.
+            odd = (w[_NEXT, r] <= tb) | (abs(h - dtl[r]) > tiny[r]) | (not (h > tiny[r]))
+            edge |= odd & active[r]
+        if not edge:
+            for r in range(w.shape[1]):
+                _angles(w, r, w[_TC, r], (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r]), _lane_params(lp, r))
+            _rk4_lanes(w, lp, cphi, sphi, depth, lyap)
+            for r in range(w.shape[1]):
+                _combine(w, r, lyap)
+            for r in range(w.shape[1]):
+                a = np.int64(active[r])
+                cnt[C_NFEV, r] += 4 * a
+                cnt[C_SUBSTEPS, r] += a
+        else:
+            _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, dtl, tiny, rot_dt,
+                        cnt, is_open, next_ev, next_tau, windows, n_win)  # fmt: skip
+        for r in range(w.shape[1]):
+            if not active[r]:
+                continue
+            i = runs[r]
+            cnt[C_STEPS, r] += 1
+            U = _state(w, _X, r)
+            st = state_status(U, max_disp)
+            if st != STATUS_OK:
+                status[i] = st
+                fail_time[i] = w[_TB, r]
+                active[r] = False
+                continue
+            if n + 1 >= first_save[r] and iout[r] < n_out:
+                k = iout[r]
+                out_U[i, k, 0], out_U[i, k, 1], out_U[i, k, 2], out_U[i, k, 3] = U[0], U[1], U[2], U[3]
+                iout[r] = k + 1
+            if lyap is not None:
+                if renorm_every[i] > 0 and n + 1 == next_renorm[r]:
+                    norm = _normalise(w, r)
+                    if n + 1 > n_transient[i]:
+                        log_sum[i] += math.log(norm)
+                    next_renorm[r] = min(n + 1 + renorm_every[i], nsteps[i])
+            if n + 1 >= nst[r]:
+                active[r] = False
+    for r in range(w.shape[1]):
+        if runs[r] >= 0:
+            counters[runs[r], :] += cnt[:, r]
+
+
+@njit(cache=True)
+def _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, dtl, tiny, rot_dt, cnt,
+                is_open, next_ev, next_tau, windows, n_win):  # fmt: skip
+    """A step in which some lane meets a defect edge: every running lane takes the pieces drivers.drive takes
+    (to its next edge, the edge's events, on to the step's end), all lanes together, each piece masked to the
+    lanes that still have one."""
+    win_ball, win_rate, win_phase, win_half, win_depth, glob, offsets, profile = windows
+    for r in range(w.shape[1]):
+        pending[r] = active[r]
+    while True:
+        anyone = False
+        for r in range(w.shape[1]):
+            go[r] = False
+            split[r] = False
+            if not pending[r]:
+                continue
+            split[r] = w[_NEXT, r] <= w[_TB, r]
+            tend = w[_NEXT, r] if split[r] else w[_TB, r]
+            h = tend - w[_TC, r]
+            w[_H + 3, r] = tend
+            if h > tiny[r]:
+                go[r] = True
+                anyone = True
+                prm = _lane_params(lp, r)
+                if split[r] or abs(h - dtl[r]) > tiny[r]:
+                    rot = half_step_rotations(h, prm)
+                else:
+                    rot = (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r])
+                _angles(w, r, w[_TC, r], rot, prm)
+                w[_H, r] = h
+                w[_H + 1, r] = 0.5 * h
+                w[_H + 2, r] = h / 6.0
+        if anyone:
+            _rk4_lanes(w, lp, cphi, sphi, depth, lyap)
+        again = False
+        for r in range(w.shape[1]):
+            if not pending[r]:
+                continue
+            i = runs[r]
+            if go[r]:
+                _combine(w, r, lyap)
+                cnt[C_NFEV, r] += 4
+                cnt[C_SUBSTEPS, r] += 1
+                w[_TC, r] = w[_H + 3, r]
+            if not split[r]:
+                pending[r] = False
+                continue
+            again = True
+            nw = n_win[i]
+            nt, fired = fire_events(next_tau[r], is_open[r, :nw], next_ev[r, :nw], win_rate[i, :nw],
+                                    win_phase[i, :nw], win_half[i, :nw], offsets[i, :nw])  # fmt: skip
+            next_tau[r] = nt
+            w[_NEXT, r] = time_at_phase(nt, profile[i])
+            cnt[C_EVENTS, r] += fired
+            update_depth(depth_r[r], is_open[r, :nw], win_ball[i, :nw], win_depth[i, :nw], glob[i])
+            depth[:, r] = depth_r[r]
+        if not again:
+            return
+
+
+def lane_groups(nsteps) -> np.ndarray:
+    """Row indices of the batch in groups of LANES (a (groups, LANES) array padded with −1), runs sorted by
+    their number of steps so the runs of a group end together (stable, so the grouping is reproducible)."""
+    order = np.argsort(np.asarray(nsteps), kind="stable")
+    groups = np.full((-(-order.size // LANES), LANES), -1, dtype=np.int64)
+    groups.reshape(-1)[: order.size] = order
+    return groups
+
+
+@njit(cache=True, parallel=True, nogil=True)
+def integrate_lanes(groups, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, out_U, counters, status,
+                    fail_time):  # fmt: skip
+    """:func:`.batch.integrate_batch` for RK4 of the 2-DOF model at constant speed, a group of lanes per
+    thread: the same numbers, run for run (save_every = 1)."""
+    for g in prange(groups.shape[0]):
+        run_group(groups[g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, out_U,
+                  counters, status, fail_time, None)  # fmt: skip
+
+
+@njit(cache=True, parallel=True, nogil=True)
+def integrate_lyapunov_lanes(groups, U0, t0, dt, n_transient, n_record, renorm_every, save_from, P, balls, windows,
+                             n_win, options, out_U, counters, lam, status, fail_time):  # fmt: skip
+    """:func:`.drivers.integrate_lyapunov` for every row, in lanes: the saved states (n_out = 0: none) and λ1
+    [1/s] of each run in one pass, the numbers of the single-run driver run for run."""
+    nsteps = n_transient + n_record
+    log_sum = np.zeros(U0.shape[0])
+    for g in prange(groups.shape[0]):
+        run_group(groups[g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, out_U,
+                  counters, status, fail_time, (n_transient, renorm_every, log_sum))  # fmt: skip
+    for i in range(U0.shape[0]):
+        lam[i] = log_sum[i] / (n_record[i] * dt[i]) if status[i] == STATUS_OK else np.nan
+
+
+__all__ = ["LANES", "N_COUNTERS", "integrate_lanes", "integrate_lyapunov_lanes", "lane_groups", "run_group"]

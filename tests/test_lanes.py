@@ -1,0 +1,113 @@
+"""The lane kernels (kernels/lanes.py, issue 13) give every run the numbers of the single-run driver, bit for
+bit: plain RK4 with its saved record, counters, status and failure time, and the one-pass tangent vector's λ1,
+whatever the runs that share a lane group, their order, and the number of threads."""
+
+import numba
+import numpy as np
+import pytest
+
+import bearingsim as bs
+from bearingsim.kernels import Options, Problem, ProblemBatch, lanes
+from bearingsim.speed_profile import SpeedProfile
+from bearingsim.structure import StructuralPath
+
+#: Outer, inner and ball defects, slip, global coupling, an unbalance and speeds whose steps differ, so lanes
+#: of one group split their steps at different times and end at different steps; 21 runs fill one group of
+#: 16 and part of a second.
+CASES = [
+    dict(rpm=1500.0),
+    dict(rpm=2600.0, defects=(bs.Defect("outer"),)),
+    dict(rpm=3700.0, defects=(bs.Defect("inner"),)),
+    dict(rpm=4200.0, defects=(bs.Defect("ball"),)),
+    dict(rpm=3000.0, defects=(bs.Defect("outer"),), slip=0.02, slip_seed=3),
+    dict(rpm=2200.0, defects=(bs.Defect("inner"),), coupling="global"),
+    dict(rpm=1800.0, unbalance=20.0, defects=(bs.Defect("outer"),)),
+]
+SCENARIOS = [bs.Scenario(**kw).replace(clearance=c) for kw in CASES for c in (5e-6, 13e-6, 30e-6)]
+
+
+def plans(dt_base=1e-5, duration=0.02):
+    dt = np.array([s.vc_period / max(1, round(s.vc_period / dt_base)) for s in SCENARIOS])
+    nsteps = np.round(duration / dt).astype(np.int64)
+    return dt, nsteps
+
+
+def single(s, dt, nsteps, save_from, options):
+    run = Problem.from_scenario(s).integrate("rk4", 0.0, dt, int(nsteps), save_from=int(save_from), options=options)
+    return run
+
+
+@pytest.mark.parametrize("max_disp", [1e-3, 2.2e-5])  # the second makes some runs fail (Status.RUNAWAY)
+def test_lanes_equal_single_runs_bit_for_bit(max_disp):
+    options = Options(max_displacement=max_disp)
+    dt, nsteps = plans()
+    save_from = nsteps // 2
+    batch = ProblemBatch.from_scenarios(SCENARIOS)
+    assert batch.lane_ready
+    n_out = int((nsteps - save_from).max())
+    U, status, fail_time, counts = batch.integrate("rk4", dt, nsteps, save_from, n_out, options)
+    failed = 0
+    for i, s in enumerate(SCENARIOS):
+        run = single(s, dt[i], nsteps[i], save_from[i], options)
+        assert status[i] == run.status
+        if run.status != 0:
+            failed += 1
+            assert fail_time[i] == run.fail_time
+            continue
+        assert np.isnan(fail_time[i]) and counts["steps"][i] == run.counts["steps"]
+        np.testing.assert_array_equal(U[i, : nsteps[i] - save_from[i]], run.U)
+    if max_disp == 1e-3:
+        assert failed == 0
+    else:  # the limit splits the batch: failed and completed runs share lane groups
+        assert 0 < failed < len(SCENARIOS)
+
+
+def test_lanes_do_not_depend_on_grouping_or_threads():
+    dt, nsteps = plans(duration=0.01)
+    save_from = np.zeros_like(nsteps)
+    n_out = int(nsteps.max()) + 1
+    ref = ProblemBatch.from_scenarios(SCENARIOS).integrate("rk4", dt, nsteps, save_from, n_out)
+    perm = np.random.default_rng(1).permutation(len(SCENARIOS))
+    old = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        shuffled = ProblemBatch.from_scenarios([SCENARIOS[i] for i in perm]).integrate("rk4", dt[perm], nsteps[perm],
+                                                                                         save_from, n_out)  # fmt: skip
+    finally:
+        numba.set_num_threads(old)
+    for i, j in enumerate(perm):
+        n = nsteps[j] + 1
+        np.testing.assert_array_equal(shuffled[0][i, :n], ref[0][j, :n])
+        assert shuffled[1][i] == ref[1][j] and shuffled[3]["steps"][i] == ref[3]["steps"][j]
+
+
+def test_lane_lyapunov_equals_the_single_run_driver():
+    dt, nsteps = plans(duration=0.03)
+    n_transient = nsteps // 3
+    n_record = nsteps - n_transient
+    per_period = np.array([round(s.vc_period / d) for s, d in zip(SCENARIOS, dt)])
+    batch = ProblemBatch.from_scenarios(SCENARIOS)
+    n_out = int(n_record.max())
+    U, status, _, _, lam = batch.integrate_lyapunov(dt, n_transient, n_record, per_period, n_out)
+    U_plain, status_plain, _, _ = batch.integrate("rk4", dt, nsteps, n_transient + 1, n_out)
+    lam_only, status_only, _ = batch.largest_lyapunov(dt, n_transient, n_record, per_period)
+    for i, s in enumerate(SCENARIOS):
+        ref, st, _ = Problem.from_scenario(s).largest_lyapunov(dt[i], n_transient[i], n_record[i], per_period[i])
+        assert status[i] == st == status_plain[i] == status_only[i] == 0
+        assert lam[i] == ref == lam_only[i]  # bit for bit
+        np.testing.assert_array_equal(U[i, : n_record[i]], U_plain[i, : n_record[i]])
+
+
+def test_lane_groups_sort_by_steps_and_pad():
+    groups = lanes.lane_groups([5, 1, 3] + [2] * 20)
+    assert groups.shape == (2, lanes.LANES)
+    flat = groups.reshape(-1)
+    assert sorted(flat[flat >= 0]) == list(range(23)) and np.all(flat[23:] == -1)
+    assert flat[0] == 1 and flat[22] == 0  # fewest steps first, most last
+
+
+def test_structural_and_profiled_batches_keep_the_per_run_kernel():
+    s = bs.Scenario(rpm=2000.0)
+    assert not ProblemBatch.from_scenarios([s.replace(structure=StructuralPath())]).lane_ready
+    ramp = SpeedProfile("ramp", rpm_end=2500.0, ramp=0.05)
+    assert not ProblemBatch.from_scenarios([s.replace(speed_profile=ramp)]).lane_ready
