@@ -128,6 +128,9 @@ def scenario_from_dict(data: dict, where: str = "scenario") -> tuple[Scenario, S
         defs = data["defects"]
         if isinstance(defs, dict):
             defs = [defs]
+        if not isinstance(defs, list) or not all(isinstance(d, dict) for d in defs):
+            raise InputError(f"defects = {short(defs)} must be a table ([defects]) or a list of tables "
+                             "([[defects]]), each with a location (outer, inner or ball)")  # fmt: skip
         kw["defects"] = tuple(Defect(**_convert(d, DEFECT_KEYS, f"defects[{i}]")) for i, d in enumerate(defs))
     if "initial_state" in data:
         st = data["initial_state"]
