@@ -111,3 +111,46 @@ def test_structural_and_profiled_batches_keep_the_per_run_kernel():
     assert not ProblemBatch.from_scenarios([s.replace(structure=StructuralPath())]).lane_ready
     ramp = SpeedProfile("ramp", rpm_end=2500.0, ramp=0.05)
     assert not ProblemBatch.from_scenarios([s.replace(speed_profile=ramp)]).lane_ready
+
+
+@pytest.mark.parametrize("lyapunov", [False, True])
+def test_sweep_record_equals_the_stored_states(lyapunov):
+    """What a sweep keeps without storing the states (ẏ, sections, statistics, final state) is what it would
+    take from them."""
+    from bearingsim.kernels.problem import record_statistics
+
+    dt, nsteps = plans(duration=0.03)
+    n_transient = nsteps // 3
+    n_record = nsteps - n_transient
+    per_period = np.array([round(s.vc_period / d) for s, d in zip(SCENARIOS, dt)])
+    batch = ProblemBatch.from_scenarios(SCENARIOS)
+    rec = batch.record_sweep(dt, n_transient, n_record, per_period, lyapunov)
+    if lyapunov:
+        U, status, _, counts, lam = batch.integrate_lyapunov(dt, n_transient, n_record, per_period, int(n_record.max()))
+        np.testing.assert_array_equal(rec["lam"], lam)
+    else:
+        U, status, _, counts = batch.integrate("rk4", dt, nsteps, n_transient + 1, int(n_record.max()))
+        assert np.all(np.isnan(rec["lam"]))
+    np.testing.assert_array_equal(rec["status"], status)
+    np.testing.assert_array_equal(rec["steps"], counts["steps"])
+    np.testing.assert_array_equal(rec["stats"], record_statistics(U, n_record))
+    for i in range(len(SCENARIOS)):
+        n = n_record[i]
+        np.testing.assert_array_equal(rec["vy"][i, :n], U[i, :n, 3])
+        np.testing.assert_array_equal(rec["final"][i], U[i, n - 1])
+        idx = per_period[i] * np.arange(1, n // per_period[i] + 1) - 1
+        np.testing.assert_array_equal(rec["sections"][i, : idx.size], U[i, idx])
+
+
+def test_sweep_metrics_do_not_depend_on_storing_the_states():
+    from bearingsim.sweep import SweepSpec, compute_chunk
+
+    axes = {"case": ["normal", "outer", "inner"], "rpm": [1500.0, 2600.0, 3700.0]}
+    lean = compute_chunk(SweepSpec(axes=axes, transient=0.03, record=0.03), 0)
+    full = compute_chunk(SweepSpec(axes=axes, transient=0.03, record=0.03, keep_tail=True), 0)
+    for k in ("peak_to_peak_x", "peak_to_peak_y", "mean_y", "rms_velocity_x", "rms_velocity_y",
+              "dominant_frequency", "motion_type", "motion_period", "chaos01_K", "steps", "status"):  # fmt: skip
+        np.testing.assert_array_equal(lean[k], full[k], err_msg=k)
+    for k in ("x", "y", "vx", "vy"):
+        for a, b in zip(lean["_sections"][k], full["_sections"][k]):
+            np.testing.assert_array_equal(a, b)

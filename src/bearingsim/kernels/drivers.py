@@ -76,6 +76,7 @@ def drive(method, U0, P, t0, dt, nsteps, save_every, save_from, p, balls, window
     for n in range(nsteps):
         tb = t0 + (n + 1) * dt
         tcur = t0 + n * dt
+        whole = True  # no piece of this step taken yet: a piece to its end is the whole step
         while True:
             split = next_t <= tb
             tend = next_t if split else tb
@@ -92,11 +93,15 @@ def drive(method, U0, P, t0, dt, nsteps, save_every, save_from, p, balls, window
                     U = rk4_stages(U, h, cage, shaft, prm, cphi, sphi, depth, P, work)
                     counters[C_NFEV] += 4
                 else:
-                    rot = half_step_rotations(h, prm) if split or abs(h - dt) > tiny else rot_dt
+                    # A whole step turns the angles by ω dt: its rotations are computed once. (h = t_(n+1) − t_n
+                    # differs from dt by the rounding of t, which used to recompute them on every step once
+                    # that rounding exceeded TINY_STEP·dt, from t ≈ 0.05 s on.)
+                    rot = rot_dt if whole and not split else half_step_rotations(h, prm)
                     U = rk4_step(U, tcur, h, rot, prm, cphi, sphi, depth, P, work)
                     counters[C_NFEV] += 4
                 counters[C_SUBSTEPS] += 1
                 tcur = tend
+                whole = False
             if not split:
                 break
             next_tau, fired = fire_events(next_tau, is_open, next_ev, win_rate, win_phase, win_half, win_offsets)

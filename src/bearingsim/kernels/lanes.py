@@ -78,9 +78,10 @@ def _stage(w, row, ang, acc, lp, cphi, sphi, depth, lyap, prow, krow):
     for r in range(w.shape[1]):
         w[_FX, r] = 0.0
         w[_FY, r] = 0.0
-        w[_KXX, r] = 0.0
-        w[_KXY, r] = 0.0
-        w[_KYY, r] = 0.0
+        if lyap is not None:
+            w[_KXX, r] = 0.0
+            w[_KXY, r] = 0.0
+            w[_KYY, r] = 0.0
     for j in range(cphi.size):  # eq. (2): the ball loop outside, the lanes inside (one vector stream)
         cj, sj = cphi[j], sphi[j]
         if lyap is not None:  # resolved at compile time, as in the steppers
@@ -186,12 +187,12 @@ def _normalise(w, r):
 
 
 @njit(cache=True)
-def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, out_U, counters, status,
+def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec, counters, status,
               fail_time, lyap):  # fmt: skip
     """Integrate the runs ``runs`` (LANES row indices of the batch arrays, −1 for an empty lane) side by side:
     RK4 of eq. (17) from t0 [s] over each run's nsteps of its dt [s], split at its defect edges, saving each
-    step from save_from + 1 on into out_U[run] (as drivers.drive with save_every = 1), counters, Status and
-    failure time per run; with ``lyap`` = (n_transient, renorm_every, log_sum) (None: none, resolved at
+    step from save_from + 1 on (as drivers.drive with save_every = 1) into the record ``rec`` (see
+    :func:`_record`), counters, Status and failure time per run; with ``lyap`` = (n_transient, renorm_every, log_sum) (None: none, resolved at
     compile time) also one tangent vector (from 0.5 in every component) renormalised after step n_transient
     and every renorm_every steps, the logs of the norms after the transient summed into log_sum[run].
 
@@ -204,8 +205,9 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
     max_disp = options[2]
     Z = cphi.size
     W = win_rate.shape[1]
-    n_out = out_U.shape[1]
     w = np.zeros((_ROWS, LANES))
+    acc = np.zeros((_N_ACC + 1, LANES))
+    acc[_N_ACC] = -1.0  # no section countdown before a run's record begins
     lp = np.empty((P.shape[1], LANES))
     depth = np.zeros((Z, LANES))
     depth_r = np.zeros((LANES, Z))
@@ -219,6 +221,7 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
     pending = np.zeros(LANES, dtype=np.bool_)
     go = np.zeros(LANES, dtype=np.bool_)
     split = np.zeros(LANES, dtype=np.bool_)
+    whole = np.zeros(LANES, dtype=np.bool_)
     cnt = np.zeros((N_COUNTERS, LANES), dtype=np.int64)
     first_save = np.zeros(LANES, dtype=np.int64)
     iout = np.zeros(LANES, dtype=np.int64)
@@ -260,10 +263,11 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
         n_max = max(n_max, nsteps[i])
         status[i] = STATUS_OK
         fail_time[i] = np.nan
+        _final(rec, i, (U0[i, 0], U0[i, 1], U0[i, 2], U0[i, 3]))
         if lyap is not None:
             log_sum[i] = 0.0
-        if save_from[i] == 0 and n_out > 0:
-            out_U[i, 0, :4] = U0[i, :4]
+        if save_from[i] == 0:
+            _record_first(rec, acc, i, r, (U0[i, 0], U0[i, 1], U0[i, 2], U0[i, 3]))
             iout[r] = 1
     for n in range(n_max):
         edge = False
@@ -276,8 +280,8 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
             w[_H, r] = h
             w[_H + 1, r] = 0.5 * h
             w[_H + 2, r] = h / 6.0
-            # drive() would split this step, or take a piece other than one whole step, or none.
-            odd = (w[_NEXT, r] <= tb) | (abs(h - dtl[r]) > tiny[r]) | (not (h > tiny[r]))
+            # drive() would split this step (or take no piece of it).
+            odd = (w[_NEXT, r] <= tb) | (not (h > tiny[r]))
             edge |= odd & active[r]
         if not edge:
             for r in range(w.shape[1]):
@@ -290,39 +294,164 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
                 cnt[C_NFEV, r] += 4 * a
                 cnt[C_SUBSTEPS, r] += a
         else:
-            _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, dtl, tiny, rot_dt,
+            _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, whole, dtl, tiny, rot_dt,
                         cnt, is_open, next_ev, next_tau, windows, n_win)  # fmt: skip
+        # After the step, as drive(): count it, check the state, record it, renormalise Φ. The common case —
+        # every running lane fine and recording (or not yet), none starting its record, taking a section,
+        # renormalising or ending — is one vector loop and the record's stores.
+        busy = False
+        recording = False
         for r in range(w.shape[1]):
-            if not active[r]:
-                continue
-            i = runs[r]
-            cnt[C_STEPS, r] += 1
-            U = _state(w, _X, r)
-            st = state_status(U, max_disp)
-            if st != STATUS_OK:
-                status[i] = st
-                fail_time[i] = w[_TB, r]
-                active[r] = False
-                continue
-            if n + 1 >= first_save[r] and iout[r] < n_out:
-                k = iout[r]
-                out_U[i, k, 0], out_U[i, k, 1], out_U[i, k, 2], out_U[i, k, 3] = U[0], U[1], U[2], U[3]
-                iout[r] = k + 1
-            if lyap is not None:
-                if renorm_every[i] > 0 and n + 1 == next_renorm[r]:
-                    norm = _normalise(w, r)
-                    if n + 1 > n_transient[i]:
-                        log_sum[i] += math.log(norm)
-                    next_renorm[r] = min(n + 1 + renorm_every[i], nsteps[i])
-            if n + 1 >= nst[r]:
-                active[r] = False
+            a = active[r]
+            cnt[C_STEPS, r] += np.int64(a)
+            x, y, vx, vy = w[_X, r], w[_Y, r], w[_VX, r], w[_VY, r]
+            ok = (abs(x) < max_disp) & (abs(y) < max_disp) & (abs(vx) < math.inf) & (abs(vy) < math.inf)
+            on = a & ok & (iout[r] > 0) & (n + 1 >= first_save[r])  # a record after the run's first
+            # The record's statistics, as batch.record_statistics sums them (selects, so the loop vectorises).
+            acc[0, r] = min(acc[0, r], x) if on else acc[0, r]
+            acc[1, r] = max(acc[1, r], x) if on else acc[1, r]
+            acc[2, r] = min(acc[2, r], y) if on else acc[2, r]
+            acc[3, r] = max(acc[3, r], y) if on else acc[3, r]
+            acc[4, r] = acc[4, r] + y if on else acc[4, r]
+            acc[5, r] = acc[5, r] + vx if on else acc[5, r]
+            acc[6, r] = acc[6, r] + vy if on else acc[6, r]
+            acc[7, r] = acc[7, r] + vx * vx if on else acc[7, r]
+            acc[8, r] = acc[8, r] + vy * vy if on else acc[8, r]
+            acc[_N_ACC, r] = acc[_N_ACC, r] - 1.0 if on else acc[_N_ACC, r]  # steps to the next section state
+            first = (iout[r] == 0) & (n + 1 >= first_save[r])
+            due = first | (n + 1 >= nst[r]) | (n + 1 == next_renorm[r]) | (on & (acc[_N_ACC, r] == 0.0))
+            busy |= a & ((not ok) | due)
+            recording |= on
+        if recording:
+            _store(w, rec, runs, active, first_save, iout, max_disp, n)
+        if busy:
+            _after_step(w, acc, n, runs, active, status, fail_time, max_disp, first_save, iout, rec, nst,
+                        next_renorm, lyap)  # fmt: skip
+    _finish_record(rec, acc, runs, iout, w)
     for r in range(w.shape[1]):
         if runs[r] >= 0:
             counters[runs[r], :] += cnt[:, r]
 
 
+# The record of a run, ``rec`` = (U, vy, sections, section_every, stats, final): every saved state (n, n_U, 4);
+# the vertical velocity of every saved state (n, n_vy); every section_every-th saved state, the k-th saved
+# state with (k + 1) a multiple of section_every[run] (n, n_sec, 4) — the Poincaré section of a sweep; the
+# statistics of all saved states (n, 5): peak-to-peak x, y [m], mean y [m], RMS ẋ, ẏ [m/s] about their means
+# (empty: none); the final state (n, 4). A sweep keeps the velocity, the sections and the statistics instead
+# of the states (a quarter of the memory traffic); each part stops at its capacity.
+_N_ACC = 9  # x min, x max, y min, y max, Σy, Σẋ, Σẏ, Σẋ², Σẏ²
+
+
+@njit(cache=True, inline="always")
+def _keep(rec, i, k, U):
+    """Store saved state number k of run i in the record's state and velocity parts (up to their capacity)."""
+    out_U, out_vy = rec[0], rec[1]
+    if k < out_U.shape[1]:
+        out_U[i, k, 0], out_U[i, k, 1], out_U[i, k, 2], out_U[i, k, 3] = U[0], U[1], U[2], U[3]
+    if k < out_vy.shape[1]:
+        out_vy[i, k] = U[3]
+
+
+@njit(cache=True, inline="always")
+def _section(rec, acc, i, r, k, U):
+    """Saved state k of run i is a section state (its countdown acc[_N_ACC, r] reached 0): keep it, restart."""
+    out_sec, sec_every = rec[2], rec[3]
+    acc[_N_ACC, r] = sec_every[i]
+    j = (k + 1) // sec_every[i] - 1
+    if j < out_sec.shape[1]:
+        out_sec[i, j, 0], out_sec[i, j, 1], out_sec[i, j, 2], out_sec[i, j, 3] = U[0], U[1], U[2], U[3]
+
+
+@njit(cache=True, inline="always")
+def _record_first(rec, acc, i, r, U):
+    """The first saved state of run i (lane r): kept, and the record's statistics and section countdown begun."""
+    _keep(rec, i, 0, U)
+    x, y, vx, vy = U[0], U[1], U[2], U[3]
+    acc[0, r] = acc[1, r] = x
+    acc[2, r] = acc[3, r] = y
+    acc[4, r] = 0.0 + y  # the sums of batch.record_statistics start at 0
+    acc[5, r] = 0.0 + vx
+    acc[6, r] = 0.0 + vy
+    acc[7, r] = 0.0 + vx * vx
+    acc[8, r] = 0.0 + vy * vy
+    acc[_N_ACC, r] = rec[3][i] - 1.0
+    if acc[_N_ACC, r] == 0.0:
+        _section(rec, acc, i, r, 0, U)
+
+
 @njit(cache=True)
-def _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, dtl, tiny, rot_dt, cnt,
+def _store(w, rec, runs, active, first_save, iout, max_disp, n):
+    """The record's stores of the lanes that recorded step n after their first record (the vector loop's ``on``)."""
+    for r in range(w.shape[1]):
+        U = _state(w, _X, r)
+        ok = (abs(U[0]) < max_disp) & (abs(U[1]) < max_disp) & (abs(U[2]) < math.inf) & (abs(U[3]) < math.inf)
+        if active[r] and ok and iout[r] > 0 and n + 1 >= first_save[r]:
+            _keep(rec, runs[r], iout[r], U)
+            iout[r] += 1
+
+
+@njit(cache=True)
+def _finish_record(rec, acc, runs, iout, w):
+    """The statistics of each run's saved states."""
+    stats = rec[4]
+    for r in range(w.shape[1]):
+        i = runs[r]
+        if i < 0:
+            continue
+        n = iout[r]
+        if stats.shape[0] > 0:
+            if n == 0:
+                stats[i, :] = np.nan
+                continue
+            stats[i, 0] = acc[1, r] - acc[0, r]
+            stats[i, 1] = acc[3, r] - acc[2, r]
+            stats[i, 2] = acc[4, r] / n
+            stats[i, 3] = math.sqrt(max(acc[7, r] / n - (acc[5, r] / n) ** 2, 0.0))
+            stats[i, 4] = math.sqrt(max(acc[8, r] / n - (acc[6, r] / n) ** 2, 0.0))
+
+
+@njit(cache=True)
+def _after_step(w, acc, n, runs, active, status, fail_time, max_disp, first_save, iout, rec, nst, next_renorm,
+                lyap):  # fmt: skip
+    """The lanes' bookkeeping after step n where some lane fails, saves, renormalises or ends (drive()'s)."""
+    for r in range(w.shape[1]):
+        if not active[r]:
+            continue
+        i = runs[r]
+        U = _state(w, _X, r)
+        st = state_status(U, max_disp)
+        if st != STATUS_OK:
+            status[i] = st
+            fail_time[i] = w[_TB, r]
+            active[r] = False
+            _final(rec, i, U)
+            continue
+        if iout[r] == 0 and n + 1 >= first_save[r]:
+            _record_first(rec, acc, i, r, U)
+            iout[r] = 1
+        elif n + 1 >= first_save[r] and acc[_N_ACC, r] == 0.0:
+            _section(rec, acc, i, r, iout[r] - 1, U)
+        if lyap is not None:
+            n_transient, renorm_every, log_sum = lyap
+            if renorm_every[i] > 0 and n + 1 == next_renorm[r]:
+                norm = _normalise(w, r)
+                if n + 1 > n_transient[i]:
+                    log_sum[i] += math.log(norm)
+                next_renorm[r] = min(n + 1 + renorm_every[i], nst[r])
+        if n + 1 >= nst[r]:
+            active[r] = False
+            _final(rec, i, U)  # a finished lane is computed along from here on: keep its state now
+
+
+@njit(cache=True, inline="always")
+def _final(rec, i, U):
+    final = rec[5]
+    if final.shape[0] > 0:
+        final[i, 0], final[i, 1], final[i, 2], final[i, 3] = U[0], U[1], U[2], U[3]
+
+
+@njit(cache=True)
+def _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, whole, dtl, tiny, rot_dt, cnt,
                 is_open, next_ev, next_tau, windows, n_win):  # fmt: skip
     """A step in which some lane meets a defect edge: every running lane takes the pieces drivers.drive takes
     (to its next edge, the edge's events, on to the step's end), all lanes together, each piece masked to the
@@ -330,6 +459,7 @@ def _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, 
     win_ball, win_rate, win_phase, win_half, win_depth, glob, offsets, profile = windows
     for r in range(w.shape[1]):
         pending[r] = active[r]
+        whole[r] = True
     while True:
         anyone = False
         for r in range(w.shape[1]):
@@ -345,10 +475,10 @@ def _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, 
                 go[r] = True
                 anyone = True
                 prm = _lane_params(lp, r)
-                if split[r] or abs(h - dtl[r]) > tiny[r]:
-                    rot = half_step_rotations(h, prm)
-                else:
+                if whole[r] and not split[r]:
                     rot = (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r])
+                else:
+                    rot = half_step_rotations(h, prm)
                 _angles(w, r, w[_TC, r], rot, prm)
                 w[_H, r] = h
                 w[_H + 1, r] = 0.5 * h
@@ -365,6 +495,7 @@ def _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, 
                 cnt[C_NFEV, r] += 4
                 cnt[C_SUBSTEPS, r] += 1
                 w[_TC, r] = w[_H + 3, r]
+                whole[r] = False
             if not split[r]:
                 pending[r] = False
                 continue
@@ -391,27 +522,38 @@ def lane_groups(nsteps) -> np.ndarray:
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def integrate_lanes(groups, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, out_U, counters, status,
+def integrate_lanes(groups, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec, counters, status,
                     fail_time):  # fmt: skip
     """:func:`.batch.integrate_batch` for RK4 of the 2-DOF model at constant speed, a group of lanes per
-    thread: the same numbers, run for run (save_every = 1)."""
+    thread: the same numbers, run for run (save_every = 1), into the record ``rec`` (:func:`_record`)."""
     for g in prange(groups.shape[0]):
-        run_group(groups[g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, out_U,
-                  counters, status, fail_time, None)  # fmt: skip
+        run_group(groups[g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec, counters,
+                  status, fail_time, None)  # fmt: skip
 
 
 @njit(cache=True, parallel=True, nogil=True)
 def integrate_lyapunov_lanes(groups, U0, t0, dt, n_transient, n_record, renorm_every, save_from, P, balls, windows,
-                             n_win, options, out_U, counters, lam, status, fail_time):  # fmt: skip
-    """:func:`.drivers.integrate_lyapunov` for every row, in lanes: the saved states (n_out = 0: none) and λ1
-    [1/s] of each run in one pass, the numbers of the single-run driver run for run."""
+                             n_win, options, rec, counters, lam, status, fail_time):  # fmt: skip
+    """:func:`.drivers.integrate_lyapunov` for every row, in lanes: the record (:func:`_record`) and λ1 [1/s] of
+    each run in one pass, the numbers of the single-run driver run for run."""
     nsteps = n_transient + n_record
     log_sum = np.zeros(U0.shape[0])
     for g in prange(groups.shape[0]):
-        run_group(groups[g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, out_U,
-                  counters, status, fail_time, (n_transient, renorm_every, log_sum))  # fmt: skip
+        run_group(groups[g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec, counters,
+                  status, fail_time, (n_transient, renorm_every, log_sum))  # fmt: skip
     for i in range(U0.shape[0]):
         lam[i] = log_sum[i] / (n_record[i] * dt[i]) if status[i] == STATUS_OK else np.nan
 
 
-__all__ = ["LANES", "N_COUNTERS", "integrate_lanes", "integrate_lyapunov_lanes", "lane_groups", "run_group"]
+
+
+def empty_record(n: int, n_U: int = 0, n_vy: int = 0, n_sec: int = 0, section_every=None, stats: bool = False,
+                 final: bool = False) -> tuple:
+    """The record arrays for n runs (:func:`_record`), the parts not asked for empty."""
+    every = np.ones(n, dtype=np.int64) if section_every is None else np.asarray(section_every, dtype=np.int64)
+    return (np.empty((n, n_U, 4)), np.empty((n, n_vy)), np.empty((n, n_sec, 4)), every,
+            np.empty((n if stats else 0, 5)), np.empty((n if final else 0, 4)))  # fmt: skip
+
+
+__all__ = ["LANES", "N_COUNTERS", "empty_record", "integrate_lanes", "integrate_lyapunov_lanes", "lane_groups",
+           "run_group"]

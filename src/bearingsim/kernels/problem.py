@@ -319,9 +319,10 @@ class ProblemBatch:
         status, fail_time = np.zeros(n, dtype=np.int64), np.zeros(n)
         dt, nsteps = np.asarray(dt, dtype=float), np.asarray(nsteps, dtype=np.int64)
         if method == "rk4" and self.lane_ready:
+            rec = (out_U, *lanes.empty_record(n)[1:])
             lanes.integrate_lanes(lanes.lane_groups(nsteps), self.initial_state, 0.0, dt, nsteps,
                                   np.asarray(save_from, dtype=np.int64), self.params, self.balls, self.windows,
-                                  self.n_win, options.packed(), out_U, counters, status, fail_time)  # fmt: skip
+                                  self.n_win, options.packed(), rec, counters, status, fail_time)  # fmt: skip
             return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}
         out_t = np.empty((n, n_out))
         batch.integrate_batch(METHOD_CODES[method], self.initial_state, 0.0, dt, nsteps, 1,
@@ -344,9 +345,38 @@ class ProblemBatch:
         out_U = np.empty((n, n_out, self.initial_state.shape[1]))
         counters = np.zeros((n, N_COUNTERS), dtype=np.int64)
         lam, status, fail_time = np.full(n, np.nan), np.zeros(n, dtype=np.int64), np.zeros(n)
-        self._lyapunov_lanes(dt, n_transient, n_record, renorm_every, n_out, options, out_U, counters, lam, status,
-                             fail_time)  # fmt: skip
+        self._lyapunov_lanes(dt, n_transient, n_record, renorm_every, options, (out_U, *lanes.empty_record(n)[1:]),
+                             counters, lam, status, fail_time)  # fmt: skip
         return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}, lam
+
+    def record_sweep(self, dt, n_transient, n_record, per_period, lyapunov: bool = False,
+                     options: Options = DEFAULT_OPTIONS) -> dict:  # fmt: skip
+        """What a sweep keeps of every run, by RK4 in lanes over n_transient + n_record steps of its dt [s]
+        from t = 0, without storing the states: the vertical velocity ẏ [m/s] of each recorded step (n,
+        max n_record), the Poincaré section — the state after every ``per_period`` recorded steps (n, max
+        periods, 4) —, the record's statistics (n, 5: peak-to-peak x, y [m], mean y [m], RMS ẋ, ẏ [m/s]), the
+        final state (n, 4), and with ``lyapunov`` λ1 [1/s] renormalised every per_period steps. The numbers
+        equal those taken from :meth:`integrate`'s states (tests/test_lanes.py). Keys: vy, sections, stats,
+        final, status, fail_time, steps, lam."""
+        if not self.lane_ready:
+            raise InputError("record_sweep needs the 2-DOF model at constant speed (the lane kernels)")
+        n = self.size
+        dt = np.asarray(dt, dtype=float)
+        n_transient, n_record = np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64)
+        per_period = np.asarray(per_period, dtype=np.int64)
+        rec = lanes.empty_record(n, 0, int(n_record.max()), int((n_record // per_period).max()), per_period, True,
+                                 True)  # fmt: skip
+        counters = np.zeros((n, N_COUNTERS), dtype=np.int64)
+        lam, status, fail_time = np.full(n, np.nan), np.zeros(n, dtype=np.int64), np.zeros(n)
+        if lyapunov:
+            self._lyapunov_lanes(dt, n_transient, n_record, per_period, options, rec, counters, lam, status, fail_time)
+        else:
+            lanes.integrate_lanes(lanes.lane_groups(n_transient + n_record), self.initial_state, 0.0, dt,
+                                  n_transient + n_record, n_transient + 1, self.params, self.balls, self.windows,
+                                  self.n_win, options.packed(), rec, counters, status, fail_time)  # fmt: skip
+        _, vy, sections, _, stats, final = rec
+        return {"vy": vy, "sections": sections, "stats": stats, "final": final, "status": status,
+                "fail_time": fail_time, "steps": counters[:, C_STEPS].copy(), "lam": lam}  # fmt: skip
 
     @property
     def lane_ready(self) -> bool:
@@ -354,14 +384,15 @@ class ProblemBatch:
         otherwise one thread per run (:mod:`.batch`). Both give the same numbers run for run."""
         return self.params.ndim == 2 and not np.any(self.windows[7][:, 0] != 0.0)
 
-    def _lyapunov_lanes(self, dt, n_transient, n_record, renorm_every, n_out, options, out_U, counters, lam, status,
+    def _lyapunov_lanes(self, dt, n_transient, n_record, renorm_every, options, rec, counters, lam, status,
                         fail_time):  # fmt: skip
-        """RK4 with one tangent vector in lanes, saving the n_out steps after the transient (none: n_out = 0)."""
+        """RK4 with one tangent vector in lanes, recording (``rec``, lanes.empty_record) the steps after the
+        transient."""
         n_transient, n_record = np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64)
         lanes.integrate_lyapunov_lanes(lanes.lane_groups(n_transient + n_record), self.initial_state, 0.0,
                                        np.asarray(dt, dtype=float), n_transient, n_record,
                                        np.asarray(renorm_every, dtype=np.int64), n_transient + 1, self.params,
-                                       self.balls, self.windows, self.n_win, options.packed(), out_U, counters, lam,
+                                       self.balls, self.windows, self.n_win, options.packed(), rec, counters, lam,
                                        status, fail_time)  # fmt: skip
 
     def largest_lyapunov(self, dt, n_transient, n_record, renorm_every, options: Options = DEFAULT_OPTIONS):
@@ -371,9 +402,8 @@ class ProblemBatch:
         n = self.size
         lam, status, fail_time = np.full(n, np.nan), np.zeros(n, dtype=np.int64), np.full(n, np.nan)
         if self.lane_ready:
-            self._lyapunov_lanes(dt, n_transient, n_record, renorm_every, 0, options,
-                                 np.empty((n, 0, self.initial_state.shape[1])), np.zeros((n, N_COUNTERS), np.int64),
-                                 lam, status, fail_time)  # fmt: skip
+            self._lyapunov_lanes(dt, n_transient, n_record, renorm_every, options, lanes.empty_record(n),
+                                 np.zeros((n, N_COUNTERS), np.int64), lam, status, fail_time)  # fmt: skip
             return lam, status, fail_time
         batch.largest_lyapunov_batch(self.initial_state, 0.0, np.asarray(dt, dtype=float),
                                      np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64),

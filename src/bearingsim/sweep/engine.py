@@ -86,6 +86,12 @@ def integrate_runs(spec: SweepSpec, scenarios, warm) -> dict:
     per_period = [p["per_period"] for p in plans]
     n_out = int(n_record.max())
     lyap = np.full(len(plans), np.nan)
+    two_freq = np.array([_two_frequency(s) for s in scenarios])
+    if solver.name == "rk4" and batch.lane_ready and not spec.keep_tail:
+        # The lane kernels keep only what the metrics read (ẏ, the sections, the statistics): the same
+        # numbers as from the stored states, a quarter of the memory traffic.
+        rec = batch.record_sweep(dt, n_transient, n_record, per_period, spec.lyapunov, solver.options)
+        return {"plans": plans, "two_freq": two_freq, "lyap": rec.pop("lam"), **rec}
     if spec.lyapunov and solver.name == "rk4":
         # One pass: the tangent rides along with the state, which is stepped by the same arithmetic as
         # without it, so the saved states equal those of the plain pass (tests/test_performance_paths.py).
@@ -101,9 +107,9 @@ def integrate_runs(spec: SweepSpec, scenarios, warm) -> dict:
             # A run whose exponent could not be computed has failed too: keep the first failure's status, time.
             fail_time = np.where(status == 0, lyap_fail, fail_time)
             status = np.where(status == 0, lyap_status, status)
-    two_freq = np.array([_two_frequency(s) for s in scenarios])
+    final = np.array([out_U[i, p["n_record"] - 1] for i, p in enumerate(plans)])
     return {"plans": plans, "out_U": out_U, "status": status, "fail_time": fail_time, "steps": counts["steps"],
-            "lyap": lyap, "two_freq": two_freq}  # fmt: skip
+            "lyap": lyap, "two_freq": two_freq, "final": final}  # fmt: skip
 
 
 def _warm_chain(spec: SweepSpec, runs: list[int]) -> dict:
@@ -121,8 +127,7 @@ def _warm_chain(spec: SweepSpec, runs: list[int]) -> dict:
         raw = integrate_runs(spec, scenarios, [u is not None for u in starts])
         res = chunk_metrics(spec, raw)
         for i, r in enumerate(step):
-            n = raw["plans"][i]["n_record"]
-            carried[r] = tuple(float(v) for v in raw["out_U"][i, n - 1]) if raw["status"][i] == 0 else None
+            carried[r] = tuple(float(v) for v in raw["final"][i]) if raw["status"][i] == 0 else None
             parts[r] = (res, i)
     return {"metrics": _gather([parts[r] for r in runs])}
 
@@ -140,46 +145,51 @@ def chunk_metrics(spec: SweepSpec, raw: dict) -> dict[str, np.ndarray]:
     """Steady-state metrics, sections and motion types of an integrated chunk."""
     if "metrics" in raw:  # continuation: taken speed by speed while integrating
         return raw["metrics"]
-    return _metrics(spec, raw["plans"], raw["out_U"], raw["status"], raw["fail_time"], raw["steps"], raw["lyap"],
-                    raw["two_freq"])  # fmt: skip
+    if "out_U" in raw:  # the stored states: take the record's parts from them
+        out_U, plans = raw["out_U"], raw["plans"]
+        raw = {**raw, "vy": out_U[:, :, 3], "stats": record_statistics(out_U, [p["n_record"] for p in plans]),
+               "sections": [out_U[i, p["per_period"] * np.arange(1, p["periods"] + 1) - 1] for i, p in enumerate(plans)]}
+    return _metrics(spec, raw)
 
 
 def _two_frequency(s) -> bool:
     return s.unbalance > 0 or any(d.location in ("inner", "ball") for d in s.defects)
 
 
-def _metrics(spec, plans, out_U, status, fail_time, steps, lyap, two_freq) -> dict[str, np.ndarray]:
-    """Per run: the scalars of SCALARS/INTEGERS, sections and tails; a failed run keeps NaN metrics, its
+def _metrics(spec, raw) -> dict[str, np.ndarray]:
+    """Per run: the scalars of SCALARS/INTEGERS, sections and tails from the record (ẏ of every recorded step,
+    the section states, the statistics; the stored states for the tails); a failed run keeps NaN metrics, its
     status and failure time, and motion type "failed"."""
+    plans, status, lyap, stats = raw["plans"], raw["status"], raw["lyap"], raw["stats"]
     n = len(plans)
     res = {k: np.full(n, np.nan) for k in SCALARS}
     res["status"] = status.copy()
-    res["steps"] = steps.copy()
-    res["failure_time"] = np.where(status == 0, np.nan, fail_time)
+    res["steps"] = raw["steps"].copy()
+    res["failure_time"] = np.where(status == 0, np.nan, raw["fail_time"])
     res["motion_type"] = np.full(n, MOTION_CODES["failed"], dtype=np.int64)
     res["motion_period"] = np.zeros(n, dtype=np.int64)
     sections = {k: [] for k in SECTION_VARS}
     tails = []
-    stats = record_statistics(out_U, [p["n_record"] for p in plans])
     for i, plan in enumerate(plans):
         res["dt"][i] = plan["dt"]
-        U = out_U[i, : plan["n_record"]]
-        idx = plan["per_period"] * np.arange(1, plan["periods"] + 1) - 1  # on the step grid: exact
         if status[i] != 0:
             for k in SECTION_VARS:
                 sections[k].append(np.full(0, np.nan))
             tails.append(np.full((0, 4), np.nan))
             continue
+        sec = raw["sections"][i][: plan["periods"]]  # on the step grid: exact
         res["peak_to_peak_x"][i], res["peak_to_peak_y"][i], res["mean_y"][i] = stats[i, :3]
         res["rms_velocity_x"][i], res["rms_velocity_y"][i] = stats[i, 3:]
-        res["dominant_frequency"][i] = amplitude_spectrum(U[:, 3], 1.0 / plan["dt"]).peak(fmin=1.0)[0]
+        res["dominant_frequency"][i] = amplitude_spectrum(raw["vy"][i, : plan["n_record"]],
+                                                          1.0 / plan["dt"]).peak(fmin=1.0)[0]  # fmt: skip
         for j, k in enumerate(SECTION_VARS):
-            sections[k].append(U[idx, j])
+            sections[k].append(sec[:, j])
         lam = lyap[i] if spec.lyapunov else None
-        kind, period, K = classify_motion(U[idx, 0], U[idx, 1], lam, bool(two_freq[i]))
+        kind, period, K = classify_motion(sec[:, 0], sec[:, 1], lam, bool(raw["two_freq"][i]))
         res["largest_lyapunov"][i] = lyap[i]
         res["motion_type"][i], res["motion_period"][i], res["chaos01_K"][i] = MOTION_CODES[kind], period, K
-        tails.append(U[:: spec.tail_every])
+        if spec.keep_tail:
+            tails.append(raw["out_U"][i, : plan["n_record"]][:: spec.tail_every])
     res["_sections"] = sections
     res["_tails"] = tails if spec.keep_tail else None
     return res
