@@ -73,10 +73,11 @@ def main() -> dict:
     parser.add_argument("--quick", action="store_true", help="a tenth of the speeds")
     parser.add_argument("--lyapunov", action="store_true", help="with the largest Lyapunov exponent of every run")
     parser.add_argument("--repeats", type=int, default=None, help="sweeps, each beside a ceiling run (3 quick, 1)")
+    parser.add_argument("--chunk-size", type=int, default=64, help="runs per chunk (default 64, the CLI's)")
     args = parser.parse_args()
     rpm = np.arange(500.0, 5001.0, 100.0 if args.quick else 10.0)
     spec = SweepSpec(axes={"case": ["normal", "inner", "outer", "ball"], "clearance": [5e-6, 13e-6, 30e-6],
-                           "rpm": rpm}, transient=0.5, record=0.5, dt=1e-5, chunk_size=64,
+                           "rpm": rpm}, transient=0.5, record=0.5, dt=1e-5, chunk_size=args.chunk_size,
                      lyapunov=args.lyapunov)  # fmt: skip
     compute_chunk(SweepSpec(axes={"rpm": [1750.0]}, transient=0.01, record=0.02, lyapunov=args.lyapunov), 0)
     timing = interleaved(lambda: timed_sweep(spec), args.repeats or (3 if args.quick else 1))
@@ -94,7 +95,7 @@ def main() -> dict:
     print(f"{timing['fraction_of_ceiling']:.2f} of the ceiling ({timing['ceiling_steps_per_s']:.3g} steps/s "
           f"measured beside it; load {timing['load_1min']})")  # fmt: skip
     result = {**timing, "ratio_vs_scipy": ratio, "runs": spec.n_runs, "steps": steps, "lsoda_rtol": rtol,
-              "quick": args.quick, "lyapunov": args.lyapunov}  # fmt: skip
+              "quick": args.quick, "lyapunov": args.lyapunov, "chunk_size": args.chunk_size}  # fmt: skip
     print(json.dumps(result))
     return result
 

@@ -134,22 +134,31 @@ def done_chunks(root) -> np.ndarray:
 def write_chunk(root, spec: SweepSpec, chunk: int, res: dict) -> None:
     runs = spec.chunk_runs(chunk)
     sl = slice(runs.start, runs.stop)
+    written = {}
+
+    def put(name, block):
+        arr = root[name]
+        arr[sl] = block
+        # What a read of the slice gives back (the array's dtype and the slice's shape), for the checksum.
+        written[name] = np.ascontiguousarray(np.broadcast_to(np.asarray(block, dtype=arr.dtype),
+                                                             (len(runs), *arr.shape[1:])))  # fmt: skip
+
     for name in list(SCALARS) + list(INTEGERS):
-        root[name][sl] = res[name]
+        put(name, res[name])
     S = root["poincare_x"].shape[1]
     for k in SECTION_VARS:
         block = np.full((len(runs), S), np.nan)
         for i, v in enumerate(res["_sections"][k]):
             block[i, : v.size] = v[:S]
-        root[f"poincare_{k}"][sl] = block
+        put(f"poincare_{k}", block)
     if spec.keep_tail:
         L = root["trajectory"].shape[1]
         block = np.full((len(runs), L, 4), np.nan)
         for i, v in enumerate(res["_tails"]):
             block[i, : v.shape[0]] = v[:L]
-        root["trajectory"][sl] = block
+        put("trajectory", block)
     if CHECKSUM in root:
-        root[CHECKSUM][chunk] = np.frombuffer(chunk_digest(root, spec, chunk), dtype="u1")
+        root[CHECKSUM][chunk] = np.frombuffer(chunk_digest(root, spec, chunk, written), dtype="u1")
     root["done"][chunk] = 1  # last: the chunk counts only once all of it is on disk
 
 
@@ -157,12 +166,17 @@ def _data_arrays(root) -> list[str]:
     return sorted(name for name in root.array_keys() if name not in ("done", CHECKSUM))
 
 
-def chunk_digest(root, spec: SweepSpec, chunk: int) -> bytes:
-    """SHA-256 of every data array's slice of ``chunk`` as read from the store (names, shapes and bytes)."""
+def chunk_digest(root, spec: SweepSpec, chunk: int, written: dict | None = None) -> bytes:
+    """SHA-256 of every data array's slice of ``chunk`` as read from the store (names, shapes and bytes);
+    ``written``: the slices just written, by name, hashed as they read back (a lossless store gives the
+    same bytes) instead of being read again — the check on resume reads every slice from disk."""
     runs = spec.chunk_runs(chunk)
     h = hashlib.sha256()
     for name in _data_arrays(root):
-        block = np.ascontiguousarray(root[name][runs.start : runs.stop])
+        if written is not None and name in written:
+            block = written[name]
+        else:
+            block = np.ascontiguousarray(root[name][runs.start : runs.stop])
         h.update(f"{name}{block.shape}{block.dtype.str}".encode())
         h.update(block.tobytes())
     return h.digest()
