@@ -110,8 +110,14 @@ class _Problem:
         Ju = (M - np.eye(4)) * SCALE[None, :] / SCALE[:, None]
         eps = 1e-7
         s2 = self.scenario(z[4] + eps)
-        U2, _ = flow_and_monodromy(s2, U0, 0.0, forcing_period(s2).period * self.n / self.steps, self.steps)
-        Jl = ((U2 - U0) / SCALE - R) / eps
+        # Only the state at the shifted speed: the plain RK4 steps it by the arithmetic of the variational one
+        # (the same U2), at about a fifth of the cost of carrying the monodromy along.
+        run = Problem.from_scenario(s2).integrate("rk4", 0.0, forcing_period(s2).period * self.n / self.steps,
+                                                  self.steps, save_every=self.steps, U0=U0)  # fmt: skip
+        if not run.status.ok:
+            raise IntegrationError(f"the orbit at {s2.rpm:.1f} rev/min failed: {run.status.message} at t = "
+                                   f"{run.fail_time:.6g} s", run.fail_time, run.status)  # fmt: skip
+        Jl = ((run.U[-1] - U0) / SCALE - R) / eps
         return R, np.column_stack([Ju, Jl]), M
 
     def peak_to_peak(self, z):
