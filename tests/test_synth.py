@@ -112,7 +112,7 @@ def test_acceleration_from_the_filtered_velocity_equals_the_equation_of_motion(c
     opts = SynthOptions(duration=0.1, transient=0.05, dt=dt)
     spec = record_spec(s, opts, chunk_size=1)
     plan = spec.plan(s)
-    U = integrate_chunk(spec, 0)["out_U"][0, : plan["n_record"]]
+    U = integrate_chunk(spec, 0, states=True)["out_U"][0, : plan["n_record"]]
     clean, t0, _ = sensor_signal(plan, U, opts)
     t = (plan["n_transient"] + 1 + np.arange(plan["n_record"])) * plan["dt"]
     _, fy = restoring_force(s, t, U[:, 0], U[:, 1])

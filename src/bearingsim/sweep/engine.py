@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..analysis.spectrum import amplitude_spectrum
+from ..errors import InputError
 from ..integrators import get_solver
 from ..kernels import ProblemBatch, Status
 from ..kernels.problem import record_statistics
@@ -58,8 +59,10 @@ def compute_chunk(spec: SweepSpec, chunk: int, threads: int | None = None) -> di
     return chunk_metrics(spec, integrate_chunk(spec, chunk, threads))
 
 
-def integrate_chunk(spec: SweepSpec, chunk: int, threads: int | None = None) -> dict:
+def integrate_chunk(spec: SweepSpec, chunk: int, threads: int | None = None, states: bool = False) -> dict:
     """The compiled part of a chunk: every run's recorded window (and λ1 on request). Releases the GIL.
+    ``states``: keep every recorded state (``raw["out_U"]``, as the synthetic records need) even where the
+    sweep's metrics need only the velocity, the sections and the statistics.
 
     With ``spec.continuation`` the chunk's speed lines are integrated one speed at a time, all lines of the
     chunk together, each run from the final state of the previous speed of its line (see :func:`_warm_chain`).
@@ -70,13 +73,16 @@ def integrate_chunk(spec: SweepSpec, chunk: int, threads: int | None = None) -> 
         numba.set_num_threads(threads)
     runs = list(spec.chunk_runs(chunk))
     if spec.continuation is None:
-        return integrate_runs(spec, [spec.scenario(r) for r in runs], [False] * len(runs))
+        return integrate_runs(spec, [spec.scenario(r) for r in runs], [False] * len(runs), states)
+    if states:
+        raise InputError("the states of a continuation sweep are not kept; run it without continuation")
     return _warm_chain(spec, runs)
 
 
-def integrate_runs(spec: SweepSpec, scenarios, warm) -> dict:
+def integrate_runs(spec: SweepSpec, scenarios, warm, states: bool = False) -> dict:
     """Integrate the given scenarios as one batch (``warm``: per run, whether it starts from a carried state
-    and so uses the spec's shorter warm transient); the raw results of :func:`integrate_chunk`."""
+    and so uses the spec's shorter warm transient; ``states``: keep every recorded state); the raw results of
+    :func:`integrate_chunk`."""
     plans = [spec.plan(s, warm=w) for s, w in zip(scenarios, warm)]
     batch = ProblemBatch.from_scenarios(scenarios)
     solver = get_solver(spec.method)
@@ -87,7 +93,7 @@ def integrate_runs(spec: SweepSpec, scenarios, warm) -> dict:
     n_out = int(n_record.max())
     lyap = np.full(len(plans), np.nan)
     two_freq = np.array([_two_frequency(s) for s in scenarios])
-    if solver.name == "rk4" and batch.lane_ready and not spec.keep_tail:
+    if solver.name == "rk4" and batch.lane_ready and not (spec.keep_tail or states):
         # The lane kernels keep only what the metrics read (ẏ, the sections, the statistics): the same
         # numbers as from the stored states, a quarter of the memory traffic.
         rec = batch.record_sweep(dt, n_transient, n_record, per_period, spec.lyapunov, solver.options)

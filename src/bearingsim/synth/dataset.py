@@ -125,7 +125,7 @@ def compute_chunk(spec: DatasetSpec, chunk: int, threads: int | None = None, bac
     and per-record quantities of :data:`PER_RUN` and :data:`PER_RECORD`."""
     from ..sweep.engine import integrate_chunk
 
-    return acquire_chunk(spec, chunk, integrate_chunk(spec.sweep, chunk, threads), background)
+    return acquire_chunk(spec, chunk, integrate_chunk(spec.sweep, chunk, threads, states=True), background)
 
 
 def acquire_chunk(spec: DatasetSpec, chunk: int, raw: dict, background=None) -> dict:
@@ -259,7 +259,7 @@ def _run_local(spec: DatasetSpec, pending, threads, finish) -> None:
     with ThreadPoolExecutor(max_workers=1) as pool:
         previous = None
         for chunk in pending:
-            raw = integrate_chunk(spec.sweep, chunk, threads)
+            raw = integrate_chunk(spec.sweep, chunk, threads, states=True)
             if previous is not None:
                 previous.result()  # write in order; re-raise any error
             previous = pool.submit(lambda c, r: finish(c, acquire_chunk(spec, c, r, background)), chunk, raw)

@@ -321,7 +321,7 @@ def synthesize(scenario: Scenario | None = None, options: SynthOptions | None = 
     spec = record_spec(scenario, options, chunk_size=1)
     plan = spec.plan(spec.scenario(0))
     get_solver(options.method).check_step(scenario, plan["dt"])
-    raw = integrate_chunk(spec, 0)
+    raw = integrate_chunk(spec, 0, states=True)
     check_status(int(raw["status"][0]), float(raw["fail_time"][0]), scenario)
     clean, t0, rate_error = sensor_signal(plan, raw["out_U"][0], options)
     return acquire(clean, spec.scenario(0), options, background, background_name, t0, rate_error)
