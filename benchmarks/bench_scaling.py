@@ -48,6 +48,31 @@ def timed(spec: SweepSpec, threads: int | None = None, trace: bool = False) -> d
             "heap_peak_mb": None if peak is None else peak / 1e6, "load_1min": os.getloadavg()[0]}  # fmt: skip
 
 
+def kernel_threads(repeats: int = 3) -> list[float]:
+    """Parallel efficiency t1 / (2 t2) of the lane kernel alone on one chunk of the full study (bench_lanes)."""
+    import sys
+
+    import numba
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from bench_lanes import chunk_problem, study
+    from bench_lanes import timed as kernel_timed
+
+    problem = chunk_problem(study(), 30)
+    kernel_timed(*problem, False)
+    old, out = numba.get_num_threads(), []
+    try:
+        for _ in range(repeats):
+            walls = []
+            for n in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
+                numba.set_num_threads(n)
+                walls.append(kernel_timed(*problem, False)[0])
+            out.append(walls[0] / (2 * walls[1]))
+    finally:
+        numba.set_num_threads(old)
+    return out
+
+
 def main() -> dict:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="up to 1,000 runs")
@@ -57,18 +82,22 @@ def main() -> dict:
     counts = (1, 10, 100, 1000) if args.quick else (1, 10, 100, 1000, 10000)
     by_runs = [timed(spec_of(n)) for n in counts]
     by_time = [timed(spec_of(64, record=r)) for r in (0.012, 0.048, 0.192)]
-    threads = spec_of(128, record=0.096)  # runs long enough that the kernel, not the store, dominates
+    threads = spec_of(128, record=0.5)  # runs long enough that the kernel, not the store, dominates
     one, two = timed(threads, threads=1), timed(threads, threads=2)
     efficiency = one["wall_s"] / (2 * two["wall_s"])
+    kernel = kernel_threads()
     memory = [timed(spec_of(n), trace=True) for n in ((100, 1000) if args.quick else (100, 1000, 10000))]
     rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3
     for row in by_runs + by_time:
         print(f"{row['runs']:6d} runs, {row['steps']:.3g} steps: {row['wall_s']:.2f} s, {row['ns_per_step']:.0f} ns/step "
               f"(load {row['load_1min']:.1f})")  # fmt: skip
-    print(f"threads 1 → 2 on 128 runs of 0.1 s: {one['wall_s']:.2f} s → {two['wall_s']:.2f} s, efficiency {efficiency:.2f}")
+    print(f"threads 1 → 2 on 128 runs of 0.5 s: {one['wall_s']:.2f} s → {two['wall_s']:.2f} s, efficiency {efficiency:.2f}")
+    print(f"the kernel alone, a chunk of the full study, threads 1 → 2 (3 repeats): efficiency "
+          f"{', '.join(f'{e:.2f}' for e in kernel)}")  # fmt: skip
     print("heap peak: " + ", ".join(f"{m['runs']} runs {m['heap_peak_mb']:.1f} MB" for m in memory)
           + f"; process peak RSS {rss_mb:.0f} MB")  # fmt: skip
     result = {"by_runs": by_runs, "by_time": by_time, "threads": [one, two], "parallel_efficiency": efficiency,
+              "kernel_parallel_efficiency": kernel,
               "memory": memory, "peak_rss_mb": rss_mb, "quick": args.quick}  # fmt: skip
     print(json.dumps(result))
     return result
