@@ -34,7 +34,7 @@ from .layout import (C_EVENTS, C_NFEV, C_STEPS, C_SUBSTEPS, N_COUNTERS, P_DAMP, 
                      P_OMEGA_C, P_THETA0, P_WX, P_WY, STATUS_OK, Params, axpy, rk4_combine,
                      state_status)  # fmt: skip
 from .rhs import acceleration, rotor_tangent_column
-from .steppers import half_step_rotations, rotate
+from .steppers import half_step_rotations, step_angles
 from .windows import fire_events, open_windows, time_at_phase, update_depth
 
 #: Runs per lane group. The compiler vectorises the lane loops 4 wide and interleaves 4 (so 16 lanes fill one
@@ -157,21 +157,12 @@ def _combine(w, r, lyap):
 
 @njit(cache=True, inline="always")
 def _angles(w, r, t, rot, prm):
-    """The cage and unbalance angles of an RK4 step of lane r from t [s] (as :func:`.steppers.rk4_step`)."""
-    ch, sh, chu, shu = rot
-    a = prm.omega_c * t + prm.theta0
-    c0, s0 = math.cos(a), math.sin(a)
-    cm, sm = rotate(c0, s0, ch, sh)
-    ce, se = rotate(cm, sm, ch, sh)
-    w[_ANG, r], w[_ANG + 1, r], w[_ANG + 2, r], w[_ANG + 3, r], w[_ANG + 4, r], w[_ANG + 5, r] = c0, s0, cm, sm, ce, se
-    if prm.fu != 0.0:
-        cu0, su0 = math.cos(prm.omega * t), math.sin(prm.omega * t)
-        cum, sum_ = rotate(cu0, su0, chu, shu)
-        cue, sue = rotate(cum, sum_, chu, shu)
-    else:
-        cu0 = su0 = cum = sum_ = cue = sue = 0.0
-    w[_ANG + 6, r], w[_ANG + 7, r], w[_ANG + 8, r] = cu0, su0, cum
-    w[_ANG + 9, r], w[_ANG + 10, r], w[_ANG + 11, r] = sum_, cue, sue
+    """The cage and unbalance angles of an RK4 step of lane r from t [s] (:func:`.steppers.step_angles`) into
+    rows _ANG … _ANG + 11."""
+    cage, shaft = step_angles(t, rot, prm)
+    for k in range(6):
+        w[_ANG + k, r] = cage[k]
+        w[_ANG + 6 + k, r] = shaft[k]
 
 
 @njit(cache=True, inline="always")

@@ -67,6 +67,15 @@ def rk4_step(U, t, h, rot, prm, cphi, sphi, depth, P, work):
     With a variational matrix ``P`` (n × k; None for none) Φ is stepped too, in place, with the stage
     buffers ``work`` of :func:`work_arrays`. Returns the new state.
     """
+    cage, shaft = step_angles(t, rot, prm)
+    return rk4_stages(U, h, cage, shaft, prm, cphi, sphi, depth, P, work)
+
+
+@njit(cache=True, inline="always")
+def step_angles(t, rot, prm):
+    """The angles an RK4 step from t [s] needs, from its half-step rotations ``rot`` (:func:`half_step_rotations`):
+    (cos, sin) of θ_1 (eq. (4)) at the step's start, middle and end, and those of the unbalance (zeros without
+    one). The single-run stepper and the lane kernels both take them from here."""
     ch, sh, chu, shu = rot
     c0, s0 = cage_angle(t, prm)
     cm, sm = rotate(c0, s0, ch, sh)
@@ -77,8 +86,7 @@ def rk4_step(U, t, h, rot, prm, cphi, sphi, depth, P, work):
         cue, sue = rotate(cum, sum_, chu, shu)
     else:
         cu0 = su0 = cum = sum_ = cue = sue = 0.0
-    return rk4_stages(U, h, (c0, s0, cm, sm, ce, se), (cu0, su0, cum, sum_, cue, sue), prm, cphi, sphi, depth, P,
-                      work)  # fmt: skip
+    return (c0, s0, cm, sm, ce, se), (cu0, su0, cum, sum_, cue, sue)
 
 
 @njit(cache=True, inline="always")
