@@ -49,7 +49,7 @@ def breakdown(s: DatasetSpec) -> dict:
     from bearingsim.synth.dataset import acquire_chunk
 
     t0 = time.process_time()
-    raw = integrate_chunk(s.sweep, 0)
+    raw = integrate_chunk(s.sweep, 0, states=True)
     t1 = time.process_time()
     acquire_chunk(s, 0, raw)
     t2 = time.process_time()

@@ -44,7 +44,7 @@ def test_lanes_equal_single_runs_bit_for_bit(max_disp):
     save_from = nsteps // 2
     batch = ProblemBatch.from_scenarios(SCENARIOS)
     assert batch.lane_ready
-    n_out = int((nsteps - save_from).max())
+    n_out = int((nsteps - save_from).max()) + 1  # the states after steps save_from … nsteps
     U, status, fail_time, counts = batch.integrate("rk4", dt, nsteps, save_from, n_out, options)
     failed = 0
     for i, s in enumerate(SCENARIOS):
@@ -55,7 +55,8 @@ def test_lanes_equal_single_runs_bit_for_bit(max_disp):
             assert fail_time[i] == run.fail_time
             continue
         assert np.isnan(fail_time[i]) and counts["steps"][i] == run.counts["steps"]
-        np.testing.assert_array_equal(U[i, : nsteps[i] - save_from[i]], run.U)
+        assert run.U.shape[0] == nsteps[i] - save_from[i] + 1
+        np.testing.assert_array_equal(U[i, : nsteps[i] - save_from[i] + 1], run.U)
     if max_disp == 1e-3:
         assert failed == 0
     else:  # the limit splits the batch: failed and completed runs share lane groups

@@ -541,7 +541,8 @@ def integrate_lyapunov_lanes(groups, U0, t0, dt, n_transient, n_record, renorm_e
 def empty_record(n: int, n_U: int = 0, n_vy: int = 0, n_sec: int = 0, section_every=None, stats: bool = False,
                  final: bool = False) -> tuple:
     """The record arrays for n runs (:func:`_record`), the parts not asked for empty."""
-    every = np.ones(n, dtype=np.int64) if section_every is None else np.asarray(section_every, dtype=np.int64)
+    # Without sections the countdown is set beyond any record, so it never calls the lanes' scalar bookkeeping.
+    every = np.full(n, 2**62, dtype=np.int64) if section_every is None else np.asarray(section_every, dtype=np.int64)
     return (np.empty((n, n_U, 4)), np.empty((n, n_vy)), np.empty((n, n_sec, 4)), every,
             np.empty((n if stats else 0, 5)), np.empty((n if final else 0, 4)))  # fmt: skip
 

@@ -163,12 +163,12 @@ class Problem:
     def integrate(self, method: str, t0: float, dt: float, nsteps: int, save_every: int = 1, save_from: int = 0,
                   U0=None, options: Options = DEFAULT_OPTIONS) -> KernelRun:  # fmt: skip
         """Fixed-step RK4 or Newmark ("rk4", "newmark") over ``nsteps`` steps of ``dt`` [s] from t0 [s]; saves
-        the initial state (save_from = 0) and every ``save_every``-th step after ``save_from``."""
+        the state after steps save_from, save_from + save_every, … ≤ nsteps (step 0: the initial state)."""
         if method == "newmark":
             self._refuse_structure("method 'newmark'")
         if self.profiled and method != "rk4":
             raise InputError(f"method = {method!r} does not support a speed profile; use 'rk4'")
-        n_out = (nsteps - save_from) // save_every + (1 if save_from == 0 else 0)
+        n_out = (nsteps - save_from) // save_every + 1  # the states after steps save_from, save_from + every, …
         out_t, out_U = np.full(max(n_out, 0), np.nan), np.empty((max(n_out, 0), self.n_state))
         counters = np.zeros(N_COUNTERS, dtype=np.int64)
         U0 = self.initial_state if U0 is None else np.asarray(U0, dtype=float)

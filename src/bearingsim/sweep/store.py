@@ -138,6 +138,10 @@ def write_chunk(root, spec: SweepSpec, chunk: int, res: dict) -> None:
 
     def put(name, block):
         arr = root[name]
+        if np.issubdtype(arr.dtype, np.floating):
+            # One NaN bit pattern (0/0 gives a negative one on x86): zarr skips a chunk that is all fill value
+            # (NaN) and reads it back as np.nan, so the checksum of what was written must see np.nan too.
+            block = np.where(np.isnan(block), np.nan, block)
         arr[sl] = block
         # What a read of the slice gives back (the array's dtype and the slice's shape), for the checksum.
         written[name] = np.ascontiguousarray(np.broadcast_to(np.asarray(block, dtype=arr.dtype),
