@@ -211,6 +211,7 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
     active = np.zeros(LANES, dtype=np.bool_)
     pending = np.zeros(LANES, dtype=np.bool_)
     go = np.zeros(LANES, dtype=np.bool_)
+    records = np.zeros(LANES, dtype=np.bool_)
     split = np.zeros(LANES, dtype=np.bool_)
     whole = np.zeros(LANES, dtype=np.bool_)
     cnt = np.zeros((N_COUNTERS, LANES), dtype=np.int64)
@@ -285,7 +286,7 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
                 cnt[C_NFEV, r] += 4 * a
                 cnt[C_SUBSTEPS, r] += a
         else:
-            _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, whole, dtl, tiny, rot_dt,
+            _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, whole, tiny, rot_dt,
                         cnt, is_open, next_ev, next_tau, windows, n_win)  # fmt: skip
         # After the step, as drive(): count it, check the state, record it, renormalise Φ. The common case —
         # every running lane fine and recording (or not yet), none starting its record, taking a section,
@@ -298,6 +299,7 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
             x, y, vx, vy = w[_X, r], w[_Y, r], w[_VX, r], w[_VY, r]
             ok = (abs(x) < max_disp) & (abs(y) < max_disp) & (abs(vx) < math.inf) & (abs(vy) < math.inf)
             on = a & ok & (iout[r] > 0) & (n + 1 >= first_save[r])  # a record after the run's first
+            records[r] = on
             # The record's statistics, as batch.record_statistics sums them (selects, so the loop vectorises).
             acc[0, r] = min(acc[0, r], x) if on else acc[0, r]
             acc[1, r] = max(acc[1, r], x) if on else acc[1, r]
@@ -314,7 +316,7 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
             busy |= a & ((not ok) | due)
             recording |= on
         if recording:
-            _store(w, rec, runs, active, first_save, iout, max_disp, n)
+            _store(w, rec, runs, records, iout)
         if busy:
             _after_step(w, acc, n, runs, active, status, fail_time, max_disp, first_save, iout, rec, nst,
                         next_renorm, lyap)  # fmt: skip
@@ -371,13 +373,12 @@ def _record_first(rec, acc, i, r, U):
 
 
 @njit(cache=True)
-def _store(w, rec, runs, active, first_save, iout, max_disp, n):
-    """The record's stores of the lanes that recorded step n after their first record (the vector loop's ``on``)."""
+def _store(w, rec, runs, records, iout):
+    """The record's stores of the lanes that recorded this step after their first record (``records``, the
+    vector loop's ``on``)."""
     for r in range(w.shape[1]):
-        U = _state(w, _X, r)
-        ok = (abs(U[0]) < max_disp) & (abs(U[1]) < max_disp) & (abs(U[2]) < math.inf) & (abs(U[3]) < math.inf)
-        if active[r] and ok and iout[r] > 0 and n + 1 >= first_save[r]:
-            _keep(rec, runs[r], iout[r], U)
+        if records[r]:
+            _keep(rec, runs[r], iout[r], _state(w, _X, r))
             iout[r] += 1
 
 
@@ -442,7 +443,7 @@ def _final(rec, i, U):
 
 
 @njit(cache=True)
-def _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, whole, dtl, tiny, rot_dt, cnt,
+def _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, whole, tiny, rot_dt, cnt,
                 is_open, next_ev, next_tau, windows, n_win):  # fmt: skip
     """A step in which some lane meets a defect edge: every running lane takes the pieces drivers.drive takes
     (to its next edge, the edge's events, on to the step's end), all lanes together, each piece masked to the
