@@ -15,7 +15,8 @@ from .. import guards
 from ..kernels import Status
 from .engine import chunk_metrics, compute_chunk, integrate_chunk, tail_capacity
 from .spec import SweepSpec
-from .store import StoreLock, check_store_path, create_or_resume, damaged_chunks, done_chunks, mark_undone, write_chunk
+from .store import (ChunkWriter, StoreLock, check_store_path, create_or_resume, damaged_chunks, done_chunks,
+                    mark_undone)
 from ..errors import InputError, ResourceLimitError
 
 
@@ -147,9 +148,10 @@ def _run_locked(spec, path, threads, dask, quiet, max_chunks) -> SweepReport:
         pending = pending[:max_chunks]
     initial = sum(len(spec.chunk_runs(c)) for c in done)
     bar = _progress(spec.n_runs, initial, quiet)
+    writer = ChunkWriter(root, spec)
 
     def finish(chunk, res):
-        write_chunk(root, spec, chunk, res)
+        writer.write(chunk, res)
         report.computed_chunks.append(chunk)
         report.steps += int(res["steps"].clip(0).sum())
         for i, st in zip(spec.chunk_runs(chunk), res["status"]):

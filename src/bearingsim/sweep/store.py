@@ -1,7 +1,7 @@
 """The sweep store (Zarr): written chunk by chunk as runs complete, so an interrupted sweep resumes.
 
-A chunk's data are written first, then the SHA-256 of the data as read back from disk, and its ``done`` flag
-last: a chunk cut off mid-write is simply computed again, and a finished chunk damaged later (a file deleted,
+A chunk's data and the SHA-256 of the data as they read back are written first, its ``done`` flag last: a
+chunk cut off mid-write is simply computed again, and a finished chunk damaged later (a file deleted,
 a bit flipped, two files swapped) fails its checksum on resume and is recomputed. A store made for another
 sweep (other parameters, other chunking) is refused, never mixed. One writer at a time: a lock file beside
 the store (``<store>.lock``) holds the writer's pid and host; a lock whose process is gone is stale and taken
@@ -131,56 +131,90 @@ def done_chunks(root) -> np.ndarray:
         return np.nonzero(flags)[0]
 
 
+class ChunkWriter:
+    """Writes the chunks of one open store (the sweep's writer holds one for the whole sweep).
+
+    Its arrays are opened once: opening one reads its metadata from disk, which cost as much as writing it.
+    A chunk's slices and its checksum go into zarr's event loop together, in one call (20 separate writes,
+    each waiting for the loop, took 3× as long), and the ``done`` flag is written after all of them have
+    returned: a chunk cut off anywhere before that is computed again.
+    """
+
+    def __init__(self, root, spec: SweepSpec):
+        self.root, self.spec = root, spec
+        self.arrays = {name: root[name] for name in root.array_keys()}
+        self.data_names = sorted(name for name in self.arrays if name not in ("done", CHECKSUM))
+
+    def blocks(self, chunk: int, res: dict) -> dict[str, np.ndarray]:
+        """Every data array's slice of ``chunk`` as it will read back (the array's dtype, the slice's shape)."""
+        runs = self.spec.chunk_runs(chunk)
+        n = len(runs)
+        out = {}
+        for name in list(SCALARS) + list(INTEGERS):
+            out[name] = np.asarray(res[name])
+        S = self.arrays["poincare_x"].shape[1]
+        for k in SECTION_VARS:
+            block = np.full((n, S), np.nan)
+            for i, v in enumerate(res["_sections"][k]):
+                block[i, : v.size] = v[:S]
+            out[f"poincare_{k}"] = block
+        if self.spec.keep_tail:
+            L = self.arrays["trajectory"].shape[1]
+            block = np.full((n, L, 4), np.nan)
+            for i, v in enumerate(res["_tails"]):
+                block[i, : v.shape[0]] = v[:L]
+            out["trajectory"] = block
+        for name, block in out.items():
+            arr = self.arrays[name]
+            block = np.asarray(block, dtype=arr.dtype)
+            if np.issubdtype(arr.dtype, np.floating):
+                # One NaN bit pattern (0/0 gives a negative one on x86): zarr skips a chunk that is all fill
+                # value (NaN) and reads it back as np.nan, so the checksum of what was written must see np.nan.
+                block = np.where(np.isnan(block), np.nan, block)
+            out[name] = np.ascontiguousarray(np.broadcast_to(block, (n, *arr.shape[1:])))
+        return out
+
+    def write(self, chunk: int, res: dict) -> None:
+        import asyncio
+
+        from zarr.core.sync import sync
+
+        runs = self.spec.chunk_runs(chunk)
+        sl = slice(runs.start, runs.stop)
+        blocks = self.blocks(chunk, res)
+        writes = [(self.arrays[name], sl, block) for name, block in blocks.items()]
+        if CHECKSUM in self.arrays:
+            digest = chunk_digest(self.root, self.spec, chunk, blocks, names=self.data_names, arrays=self.arrays)
+            writes.append((self.arrays[CHECKSUM], chunk, np.frombuffer(digest, dtype="u1")))
+
+        async def write_all():
+            await asyncio.gather(*(a.async_array.setitem(sel, v) for a, sel, v in writes))
+
+        sync(write_all())
+        self.arrays["done"][chunk] = 1  # last: the chunk counts only once all of it is on disk
+
+
 def write_chunk(root, spec: SweepSpec, chunk: int, res: dict) -> None:
-    runs = spec.chunk_runs(chunk)
-    sl = slice(runs.start, runs.stop)
-    written = {}
-
-    def put(name, block):
-        arr = root[name]
-        if np.issubdtype(arr.dtype, np.floating):
-            # One NaN bit pattern (0/0 gives a negative one on x86): zarr skips a chunk that is all fill value
-            # (NaN) and reads it back as np.nan, so the checksum of what was written must see np.nan too.
-            block = np.where(np.isnan(block), np.nan, block)
-        arr[sl] = block
-        # What a read of the slice gives back (the array's dtype and the slice's shape), for the checksum.
-        written[name] = np.ascontiguousarray(np.broadcast_to(np.asarray(block, dtype=arr.dtype),
-                                                             (len(runs), *arr.shape[1:])))  # fmt: skip
-
-    for name in list(SCALARS) + list(INTEGERS):
-        put(name, res[name])
-    S = root["poincare_x"].shape[1]
-    for k in SECTION_VARS:
-        block = np.full((len(runs), S), np.nan)
-        for i, v in enumerate(res["_sections"][k]):
-            block[i, : v.size] = v[:S]
-        put(f"poincare_{k}", block)
-    if spec.keep_tail:
-        L = root["trajectory"].shape[1]
-        block = np.full((len(runs), L, 4), np.nan)
-        for i, v in enumerate(res["_tails"]):
-            block[i, : v.shape[0]] = v[:L]
-        put("trajectory", block)
-    if CHECKSUM in root:
-        root[CHECKSUM][chunk] = np.frombuffer(chunk_digest(root, spec, chunk, written), dtype="u1")
-    root["done"][chunk] = 1  # last: the chunk counts only once all of it is on disk
+    """Write one chunk's results, its checksum and (last) its done flag; see :class:`ChunkWriter`."""
+    ChunkWriter(root, spec).write(chunk, res)
 
 
 def _data_arrays(root) -> list[str]:
     return sorted(name for name in root.array_keys() if name not in ("done", CHECKSUM))
 
 
-def chunk_digest(root, spec: SweepSpec, chunk: int, written: dict | None = None) -> bytes:
+def chunk_digest(root, spec: SweepSpec, chunk: int, written: dict | None = None, names=None, arrays=None) -> bytes:
     """SHA-256 of every data array's slice of ``chunk`` as read from the store (names, shapes and bytes);
-    ``written``: the slices just written, by name, hashed as they read back (a lossless store gives the
-    same bytes) instead of being read again — the check on resume reads every slice from disk."""
+    ``written``: the slices about to be written, by name, hashed as they will read back (a lossless store
+    gives the same bytes) instead of being read — the check on resume reads every slice from disk.
+    ``names``/``arrays``: the data arrays' names and the opened arrays, where the caller has them."""
     runs = spec.chunk_runs(chunk)
     h = hashlib.sha256()
-    for name in _data_arrays(root):
+    for name in _data_arrays(root) if names is None else names:
         if written is not None and name in written:
             block = written[name]
         else:
-            block = np.ascontiguousarray(root[name][runs.start : runs.stop])
+            block = np.ascontiguousarray((root if arrays is None else arrays)[name][runs.start : runs.stop])
         h.update(f"{name}{block.shape}{block.dtype.str}".encode())
         h.update(block.tobytes())
     return h.digest()
