@@ -30,8 +30,8 @@ from numba import njit, prange
 
 from .contact import ball_force, ball_force_tangent
 from .drivers import TINY_STEP
-from .layout import (C_EVENTS, C_NFEV, C_STEPS, C_SUBSTEPS, N_COUNTERS, P_DAMP, P_FU, P_GAMMA, P_K, P_MASS, P_OMEGA,
-                     P_OMEGA_C, P_THETA0, P_WX, P_WY, STATUS_OK, Params, axpy, rk4_combine,
+from .layout import (C_EVENTS, C_NFEV, C_STEPS, C_SUBSTEPS, N_COUNTERS, N_PARAMS, P_DAMP, P_FU, P_GAMMA, P_K,
+                     P_MASS, P_OMEGA, P_OMEGA_C, P_THETA0, P_WX, P_WY, STATUS_OK, Params, axpy, rk4_combine,
                      state_status)  # fmt: skip
 from .rhs import acceleration, rotor_tangent_column
 from .steppers import half_step_rotations, step_angles
@@ -51,13 +51,14 @@ _H, _TC, _TB, _NEXT = 41, 45, 46, 47  # sub-step h, hh, h6, tiny (4 rows); curre
 _P, _PT = 48, 52  # tangent Φ (4 rows) and its stage value Φ_t (4 rows)
 _K1 = 56  # tangent stage derivatives k1 … k4 (16 rows)
 _ROWS = 72
+_IM = N_PARAMS  # the row of 1/m [1/kg] in a group's parameters (after the N_PARAMS of the batch)
 
 
 @njit(cache=True, inline="always")
 def _lane_params(lp, r):
     """Lane r's parameters as :data:`.layout.Params` from the group's (N_PARAMS × lanes) array."""
     return Params(lp[P_MASS, r], lp[P_DAMP, r], lp[P_K, r], lp[P_GAMMA, r], lp[P_WX, r], lp[P_WY, r], lp[P_FU, r],
-                  lp[P_OMEGA, r], lp[P_OMEGA_C, r], lp[P_THETA0, r])  # fmt: skip
+                  lp[P_OMEGA, r], lp[P_OMEGA_C, r], lp[P_THETA0, r], lp[_IM, r])  # fmt: skip
 
 
 @njit(cache=True, inline="always")
@@ -199,7 +200,7 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
     w = np.zeros((_ROWS, LANES))
     acc = np.zeros((_N_ACC + 1, LANES))
     acc[_N_ACC] = -1.0  # no section countdown before a run's record begins
-    lp = np.empty((P.shape[1], LANES))
+    lp = np.empty((_IM + 1, LANES))
     depth = np.zeros((Z, LANES))
     depth_r = np.zeros((LANES, Z))
     is_open = np.zeros((LANES, W), dtype=np.bool_)
@@ -225,7 +226,8 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
     for r in range(w.shape[1]):
         real = runs[r] >= 0
         i = runs[r] if real else runs[0]  # an empty lane computes a copy of the first, never kept
-        lp[:, r] = P[i]
+        lp[:_IM, r] = P[i]
+        lp[_IM, r] = 1.0 / P[i, P_MASS]  # Params.inv_mass, as layout.unpack divides it
         prm = _lane_params(lp, r)
         nw = n_win[i]
         o, e, nt = open_windows(t0, win_rate[i, :nw], win_phase[i, :nw], win_half[i, :nw], offsets[i, :nw])

@@ -20,8 +20,9 @@ P_MASS, P_DAMP, P_K, P_GAMMA, P_WX, P_WY, P_FU, P_OMEGA, P_OMEGA_C, P_THETA0 = r
 N_PARAMS = 10
 
 #: The parameter vector by name: m [kg], c [N s/m], K [N/m^1.5], γ [m], W_x, W_y, f_u [N], ω, ω_c [rad/s],
-#: θ_0 [rad].
-Params = namedtuple("Params", "mass damping K gamma wx wy fu omega omega_c theta0")
+#: θ_0 [rad]; then 1/m [1/kg], divided once where the parameters are unpacked rather than in every
+#: right-hand side (a division costs as much as one ball's square root, and the lanes cannot hoist it).
+Params = namedtuple("Params", "mass damping K gamma wx wy fu omega omega_c theta0 inv_mass")
 
 
 # The structural path (docs/sensor_model.md §1) appends m_p [kg], c_p [N s/m], k_p [N/m] (pedestal to ground),
@@ -46,13 +47,13 @@ def _unpack(p):
     if p.ndim == 1:
         def rotor(p):
             return Params(p[P_MASS], p[P_DAMP], p[P_K], p[P_GAMMA], p[P_WX], p[P_WY], p[P_FU], p[P_OMEGA],
-                          p[P_OMEGA_C], p[P_THETA0])  # fmt: skip
+                          p[P_OMEGA_C], p[P_THETA0], 1.0 / p[P_MASS])  # fmt: skip
         return rotor
 
     def structure(p):
         q = p[0]
         return StructureParams(q[P_MASS], q[P_DAMP], q[P_K], q[P_GAMMA], q[P_WX], q[P_WY], q[P_FU], q[P_OMEGA],
-                               q[P_OMEGA_C], q[P_THETA0], q[P_PED_MASS], q[P_PED_DAMP], q[P_PED_STIFF],
+                               q[P_OMEGA_C], q[P_THETA0], 1.0 / q[P_MASS], q[P_PED_MASS], q[P_PED_DAMP], q[P_PED_STIFF],
                                q[P_RES_MASS], q[P_RES_DAMP], q[P_RES_STIFF])  # fmt: skip
     return structure
 

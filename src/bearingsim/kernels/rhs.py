@@ -39,7 +39,7 @@ def external_force(cu, su, prm):
 @njit(cache=True, inline="always")
 def acceleration(U, fx, fy, cu, su, prm):
     """(ẍ, ÿ) of eqs. (5)–(6) [m/s²]: m ẍ + c ẋ + f_x = W_x + f_u cos ωt (and y), given f = (fx, fy) [N]."""
-    im = 1.0 / prm.mass
+    im = prm.inv_mass
     return (prm.wx + prm.fu * cu - prm.damping * U[2] - fx) * im, (prm.wy + prm.fu * su - prm.damping * U[3] - fy) * im
 
 
@@ -64,7 +64,7 @@ def _rotor_tangent(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, dP):
 def rotor_tangent_column(p0, p1, p2, p3, kxx, kxy, kyy, prm):
     """A(t)·φ of eq. (C.1) for one column φ = (p0, p1, p2, p3) of Φ, from the tangent stiffness k_xx, k_xy,
     k_yy [N/m] of eqs. (C.2)–(C.4): (φ_2, φ_3, −(k_xx φ_0 + k_xy φ_1)/m − c φ_2/m, −(k_xy φ_0 + k_yy φ_1)/m − c φ_3/m)."""
-    im = 1.0 / prm.mass
+    im = prm.inv_mass
     cd = prm.damping
     return p2, p3, -(kxx * p0 + kxy * p1) * im - cd * im * p2, -(kxy * p0 + kyy * p1) * im - cd * im * p3
 
