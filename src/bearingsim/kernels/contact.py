@@ -5,6 +5,11 @@ The ball angles follow eq. (4): θ_j = θ_1 + φ_j, so cos θ_j and sin θ_j com
 constant cos φ_j, sin φ_j (the trigonometry is hoisted out of the ball loop), and δ^1.5 is δ·sqrt(δ).
 Plain NumPy callers (static equilibrium, linearisation, a trajectory's ball forces) call these same
 functions, through :func:`contact_force_series` and :func:`ball_loads_series` for arrays of samples.
+
+The sums over the balls skip an unloaded ball (δ_j ≤ 0, or NaN) in the scalar forms (:func:`contact_force`,
+:func:`contact_force_tangent`): its terms are exact zeros (Q_j = +0, so ±0 after the cosine), and a sum that
+starts at +0 is never −0, so adding them changes no bit — a single run gets the lanes' numbers without their
+square roots (about 10 % of ``simulate``, measured), while the lanes add them branch-free.
 """
 
 from __future__ import annotations
@@ -44,8 +49,8 @@ def hertz_stiffness(K, d):
 @njit(cache=True, inline="always")
 def ball_force(x, y, c1, s1, cphi_j, sphi_j, K, gamma, depth_j):
     """Ball j's term (Q_j cos θ_j, Q_j sin θ_j) [N] of eq. (2) at displacement (x, y) [m]: zero without
-    contact (λ_j of eq. (3)), so adding it unconditionally is the sum over the loaded balls. The scalar
-    :func:`contact_force` and the lane kernels (:mod:`.lanes`) both sum these terms in ball order."""
+    contact (λ_j of eq. (3)), so adding it unconditionally is the sum over the loaded balls: the lane kernels
+    (:mod:`.lanes`) sum these terms in ball order, a vector instruction stream without branches."""
     c, s = ball_angle(c1, s1, cphi_j, sphi_j)
     q = hertz_load(K, compression(x, y, c, s, gamma, depth_j))
     return q * c, q * s
@@ -69,9 +74,12 @@ def contact_force(x, y, c1, s1, cphi, sphi, K, gamma, depth):
     fx = 0.0
     fy = 0.0
     for j in range(cphi.size):
-        qc, qs = ball_force(x, y, c1, s1, cphi[j], sphi[j], K, gamma, depth[j])
-        fx += qc
-        fy += qs
+        c, s = ball_angle(c1, s1, cphi[j], sphi[j])
+        d = compression(x, y, c, s, gamma, depth[j])
+        if d > 0.0:  # λ_j of eq. (3): an unloaded ball adds exact zeros (module docstring)
+            q = hertz_load(K, d)
+            fx += q * c
+            fy += q * s
     return fx, fy
 
 
@@ -85,12 +93,16 @@ def contact_force_tangent(x, y, c1, s1, cphi, sphi, K, gamma, depth):
     kxy = 0.0
     kyy = 0.0
     for j in range(cphi.size):
-        qc, qs, wcc, wcs, wss = ball_force_tangent(x, y, c1, s1, cphi[j], sphi[j], K, gamma, depth[j])
-        fx += qc
-        fy += qs
-        kxx += wcc
-        kxy += wcs
-        kyy += wss
+        c, s = ball_angle(c1, s1, cphi[j], sphi[j])
+        d = compression(x, y, c, s, gamma, depth[j])
+        if d > 0.0:  # λ_j of eq. (3): an unloaded ball adds exact zeros (module docstring)
+            q = hertz_load(K, d)
+            w = hertz_stiffness(K, d)
+            fx += q * c
+            fy += q * s
+            kxx += w * c * c
+            kxy += w * c * s
+            kyy += w * s * s
     return fx, fy, kxx, kxy, kyy
 
 
