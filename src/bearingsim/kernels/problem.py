@@ -174,9 +174,12 @@ class Problem:
         U0 = self.initial_state if U0 is None else np.asarray(U0, dtype=float)
         if U0.shape != (self.n_state,):
             raise InputError(f"U0 has shape {U0.shape}; this problem's state has {self.n_state} values")
-        status, when = drivers.integrate(METHOD_CODES[method], U0, float(t0), float(dt), int(nsteps), int(save_every),
-                                         int(save_from), self.params, self.balls, self.windows, options.packed(),
-                                         out_t, out_U, counters)  # fmt: skip
+        args = (U0, float(t0), float(dt), int(nsteps), int(save_every), int(save_from), self.params, self.balls,
+                self.windows, options.packed(), out_t, out_U, counters)  # fmt: skip
+        if method == "rk4" and not self.profiled:
+            status, when = drivers.integrate_rk4(*args)  # the specialised loop: the same numbers, faster
+        else:
+            status, when = drivers.integrate(METHOD_CODES[method], *args)
         return KernelRun(out_t, out_U, Status(status), float(when), _counts(counters))
 
     def flow(self, U0, P0, t0: float, dt: float, nsteps: int, options: Options = DEFAULT_OPTIONS):
