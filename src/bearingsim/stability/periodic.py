@@ -184,7 +184,9 @@ def shoot(
         from ..simulate import simulate
 
         periods = max(1, round(transient / T))
-        tr = simulate(scenario, periods * T, T / max(1, math.ceil(T / dt)), save_every=1, t0=t0, check_step=False)
+        per_period = max(1, math.ceil(T / dt))
+        # Only the final state is read: saved alone (every state of 0.3 s cost a third of the shooting's time).
+        tr = simulate(scenario, periods * T, T / per_period, save_every=periods * per_period, t0=t0, check_step=False)
         guess = tr.full_state[-1]
     U0 = np.asarray(guess, dtype=float).copy()
     U0, M, res, it, history, status, failed = _newton(p, U0, t0, h, steps, _scale(T, p.n_state), tol, max_iter)
