@@ -187,8 +187,9 @@ def integrate_variational(U0, P0, t0, dt, nsteps, p, balls, windows, options, U_
     split at defect events exactly as :func:`integrate`. Writes the final U and Φ; returns (status, time)."""
     P = P0.copy()
     counters = np.zeros(N_COUNTERS, dtype=np.int64)
+    # renorm passed (never): the same specialisation of drive_rk4 as integrate_lyapunov's, compiled once.
     status, when, U, _ = drive_rk4(U0, P, t0, dt, nsteps, 1, nsteps + 1, p, balls, windows, options, np.empty(0),
-                                   np.empty((0, U0.size)), counters)  # fmt: skip
+                                   np.empty((0, U0.size)), counters, (np.int64(0), np.int64(0)))  # fmt: skip
     store_state(U_out, U)
     P_out[:, :] = P
     return status, when

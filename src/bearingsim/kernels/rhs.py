@@ -142,7 +142,7 @@ def derivative_tangent(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, dP):
     raise NotImplementedError("derivative_tangent is compiled code")
 
 
-@overload(derivative_tangent)
+@overload(derivative_tangent, inline="always")
 def _derivative_tangent(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, dP):
     if is_structure(prm):
         def structure(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, dP):
