@@ -16,10 +16,11 @@ import warnings as _warnings
 
 from numba.core.errors import NumbaIRAssumptionWarning as _IRWarning
 
-# numba's pedantic SSA check misfires on the right-hand sides that rhs.py inlines through @overload(inline=
-# "always") on Python 3.11 (numba/numba#9489, open: a conditional inside an inlined overload; the compiled code
-# is correct — the golden and lane tests compare it bit for bit). Silence only the warnings that name them.
-_warnings.filterwarnings("ignore", message=r"variable '_derivative(_tangent)?__locals__", category=_IRWarning)
+# numba's pedantic SSA check misfires on the variational right-hand side that rhs.py inlines through
+# @overload(inline="always") on Python 3.11 (numba/numba#9489, open: a conditional inside an inlined overload;
+# the compiled code is correct — the golden and lane tests compare it bit for bit). Silence only the warnings
+# that name it (".*": numba may colour the message).
+_warnings.filterwarnings("ignore", message=r".*variable '_derivative_tangent__locals__", category=_IRWarning)
 
 from .layout import STATUS_MESSAGES, Status  # noqa: E402
 from .problem import DEFAULT_OPTIONS, KernelRun, Options, Problem, ProblemBatch, state_scale, warm_up  # noqa: E402

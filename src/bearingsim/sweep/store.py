@@ -188,9 +188,13 @@ class ChunkWriter:
             writes.append((self.arrays[CHECKSUM], chunk, np.frombuffer(digest, dtype="u1")))
 
         async def write_all():
-            await asyncio.gather(*(a.async_array.setitem(sel, v) for a, sel, v in writes))
+            # Every write ends before this returns, failed or not (none left running after an error).
+            return await asyncio.gather(*(a.async_array.setitem(sel, v) for a, sel, v in writes),
+                                        return_exceptions=True)  # fmt: skip
 
-        sync(write_all())
+        for outcome in sync(write_all()):
+            if isinstance(outcome, BaseException):
+                raise outcome
         self.arrays["done"][chunk] = 1  # last: the chunk counts only once all of it is on disk
 
 
