@@ -6,7 +6,8 @@
 - :mod:`.windows` — the defect windows of eq. (7), in closed form;
 - :mod:`.rhs` — the right-hand side of eqs. (5)–(6) / (17) and its Jacobian (C.1);
 - :mod:`.steppers` — one RK4 step (with the variational equations on request), one Newmark step;
-- :mod:`.drivers` — the one step-splitting segment loop, and the largest Lyapunov exponent;
+- :mod:`.drivers` — the one step-splitting segment loop (general, and specialised for constant-speed RK4),
+  and the largest Lyapunov exponent;
 - :mod:`.lanes` — sweeps: runs side by side in vectorised lanes, each with its own events (RK4, 2-DOF);
 - :mod:`.batch` — many runs in parallel, one per thread (Newmark, the structural path, speed profiles);
 - :mod:`.problem` — the boundary: Problem, ProblemBatch, Options.

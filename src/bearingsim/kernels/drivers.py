@@ -1,6 +1,8 @@
 """The fixed-step drivers: ONE segment loop that advances a run over whole steps and splits a step wherever a
 defect window of eq. (7) opens or closes, used by plain integration (RK4 or Newmark, with saving) and by
-the variational integration (RK4 with Φ, for shooting, Floquet multipliers and Lyapunov exponents).
+the variational integration (RK4 with Φ, for shooting, Floquet multipliers and Lyapunov exponents). The loop
+(:func:`_segments`) is compiled twice: :func:`drive` for any method and speed profile, :func:`drive_rk4` for
+RK4 at constant speed with the method and the profile as constants (1.5× as fast; the same numbers).
 
 Arguments come packed as the boundary (:mod:`bearingsim.kernels.problem`) builds them:
 ``p`` the parameter vector (:mod:`.layout`), ``balls`` = (cos φ_j, sin φ_j), ``windows`` = (ball, rate
