@@ -53,8 +53,8 @@ def _unpack(p):
     def structure(p):
         q = p[0]
         return StructureParams(q[P_MASS], q[P_DAMP], q[P_K], q[P_GAMMA], q[P_WX], q[P_WY], q[P_FU], q[P_OMEGA],
-                               q[P_OMEGA_C], q[P_THETA0], 1.0 / q[P_MASS], q[P_PED_MASS], q[P_PED_DAMP], q[P_PED_STIFF],
-                               q[P_RES_MASS], q[P_RES_DAMP], q[P_RES_STIFF])  # fmt: skip
+                               q[P_OMEGA_C], q[P_THETA0], 1.0 / q[P_MASS], q[P_PED_MASS], q[P_PED_DAMP],
+                               q[P_PED_STIFF], q[P_RES_MASS], q[P_RES_DAMP], q[P_RES_STIFF])  # fmt: skip
     return structure
 
 

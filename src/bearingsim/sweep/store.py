@@ -198,11 +198,6 @@ class ChunkWriter:
         self.arrays["done"][chunk] = 1  # last: the chunk counts only once all of it is on disk
 
 
-def write_chunk(root, spec: SweepSpec, chunk: int, res: dict) -> None:
-    """Write one chunk's results, its checksum and (last) its done flag; see :class:`ChunkWriter`."""
-    ChunkWriter(root, spec).write(chunk, res)
-
-
 def _data_arrays(root) -> list[str]:
     return sorted(name for name in root.array_keys() if name not in ("done", CHECKSUM))
 
