@@ -70,18 +70,24 @@ def ball_force_tangent(x, y, c1, s1, cphi_j, sphi_j, K, gamma, depth_j):
 
 
 @njit(cache=True, inline="always")
+def _loaded(x, y, c1, s1, cphi_j, sphi_j, gamma, depth_j):
+    """Whether ball j is in contact (δ_j > 0; False for NaN). The scalar sums test it before adding ball j's
+    terms; the compiler shares its angle and compression with the term's own."""
+    c, s = ball_angle(c1, s1, cphi_j, sphi_j)
+    return compression(x, y, c, s, gamma, depth_j) > 0.0
+
+
+@njit(cache=True, inline="always")
 def contact_force(x, y, c1, s1, cphi, sphi, K, gamma, depth):
     """(f_x, f_y) of eq. (2) [N] at displacement (x, y) [m], ball 1 at (cos θ_1, sin θ_1), per-ball extra
     clearance ``depth`` [m]: the sum of :func:`ball_force` over the balls, in ball order."""
     fx = 0.0
     fy = 0.0
     for j in range(cphi.size):
-        c, s = ball_angle(c1, s1, cphi[j], sphi[j])
-        d = compression(x, y, c, s, gamma, depth[j])
-        if d > 0.0:  # λ_j of eq. (3): an unloaded ball adds exact zeros (module docstring)
-            q = hertz_load(K, d)
-            fx += q * c
-            fy += q * s
+        if _loaded(x, y, c1, s1, cphi[j], sphi[j], gamma, depth[j]):  # λ_j of eq. (3); module docstring
+            qc, qs = ball_force(x, y, c1, s1, cphi[j], sphi[j], K, gamma, depth[j])
+            fx += qc
+            fy += qs
     return fx, fy
 
 
@@ -95,16 +101,13 @@ def contact_force_tangent(x, y, c1, s1, cphi, sphi, K, gamma, depth):
     kxy = 0.0
     kyy = 0.0
     for j in range(cphi.size):
-        c, s = ball_angle(c1, s1, cphi[j], sphi[j])
-        d = compression(x, y, c, s, gamma, depth[j])
-        if d > 0.0:  # λ_j of eq. (3): an unloaded ball adds exact zeros (module docstring)
-            q = hertz_load(K, d)
-            w = hertz_stiffness(K, d)
-            fx += q * c
-            fy += q * s
-            kxx += w * c * c
-            kxy += w * c * s
-            kyy += w * s * s
+        if _loaded(x, y, c1, s1, cphi[j], sphi[j], gamma, depth[j]):  # λ_j of eq. (3); module docstring
+            qc, qs, wcc, wcs, wss = ball_force_tangent(x, y, c1, s1, cphi[j], sphi[j], K, gamma, depth[j])
+            fx += qc
+            fy += qs
+            kxx += wcc
+            kxy += wcs
+            kyy += wss
     return fx, fy, kxx, kxy, kyy
 
 
