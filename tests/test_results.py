@@ -2,9 +2,12 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import bearingsim as bs
 from bearingsim.analysis import amplitude_spectrum, peak, stroboscopic
+from bearingsim.analysis.spectrum import _periodic_hann, dominant_line
 
 
 def test_spectrum_is_amplitude_correct_on_and_between_bins():
@@ -24,6 +27,37 @@ def test_spectrum_is_amplitude_correct_on_and_between_bins():
 def test_peak_rejects_empty_band():
     with pytest.raises(ValueError, match="no spectral bins"):
         peak(np.arange(10.0), np.ones(10), 20, 30)
+
+
+def test_periodic_hann_is_numpys_bit_for_bit():
+    # The mirrored half-window must be np.hanning(n + 1)[:-1] exactly, odd and even n, at sweep lengths too.
+    for n in [*range(1, 600), 47040, 48139, 49152, 49999, 50000]:
+        w = _periodic_hann(n)
+        assert w.view(np.int64).tolist() == np.hanning(n + 1)[:-1].view(np.int64).tolist(), n
+
+
+@settings(max_examples=300, deadline=None)
+@given(n=st.integers(8, 3000), fs=st.sampled_from([1.0, 12000.0, 1e5, 48828.125]), seed=st.integers(0, 2**32 - 1),
+       kind=st.sampled_from(["noise", "tone", "ties"]), fmin=st.floats(-10.0, 2e4), width=st.floats(0.0, 5e4),
+       window=st.sampled_from(["hann", "rect"]), open_top=st.booleans())  # fmt: skip
+def test_dominant_line_equals_the_spectrums_peak(n, fs, seed, kind, fmin, width, window, open_top):
+    # The sweep's fast path (no frequency axis, no mask) returns the same two floats as the full spectrum.
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) / fs
+    x = {"noise": lambda: rng.standard_normal(n),
+         "tone": lambda: np.sin(2 * np.pi * rng.uniform(0, fs / 2) * t) + 1e-3 * rng.standard_normal(n),
+         "ties": lambda: np.round(2 * rng.standard_normal(n))}[kind]()  # fmt: skip
+    fmin = fmin * fs / 2e4
+    fmax = np.inf if open_top else fmin + width * fs / 5e4
+    try:
+        expected = amplitude_spectrum(x, fs, window).peak(fmin, fmax)
+    except ValueError as e:
+        with pytest.raises(ValueError, match="no spectral bins"):
+            dominant_line(x, fs, fmin, fmax, window)
+        assert "no spectral bins" in str(e)
+        return
+    got = dominant_line(x, fs, fmin, fmax, window)
+    assert np.array(got).view(np.int64).tolist() == np.array(expected).view(np.int64).tolist()
 
 
 def test_stroboscopic_hermite_is_fourth_order():

@@ -52,8 +52,20 @@ class Spectrum:
 
 @lru_cache(maxsize=64)
 def _periodic_hann(n: int) -> np.ndarray:
-    """Periodic Hann window (exact on whole-period records), cached: sweeps reuse a few lengths."""
-    w = np.hanning(n + 1)[:-1]
+    """Periodic Hann window (exact on whole-period records), cached: sweeps reuse a few lengths.
+
+    The values are numpy's ``np.hanning(n + 1)[:-1]``, bit for bit, at half the cost: the window is
+    0.5 + 0.5·cos(π m / n) for m = −n, −n + 2, …, and m ↔ −m give the same value (IEEE negation is exact and
+    the cosine is even), so only m ≤ 0 is evaluated and mirrored (tests/test_results.py checks every length).
+    """
+    if n < 4:
+        w = np.hanning(n + 1)[:-1]
+    else:
+        m = np.arange(-float(n), 1.0, 2.0)  # m = −n, …, ≤ 0: np.hanning's own grid, first half
+        half = 0.5 + 0.5 * np.cos(np.pi * m / float(n))
+        w = np.empty(n)
+        w[: half.size] = half
+        w[half.size :] = half[1 : n - half.size + 1][::-1]  # w[j] = w[n − j]
     w.flags.writeable = False
     return w
 
@@ -64,24 +76,62 @@ def amplitude_spectrum(signal: np.ndarray, fs: float, window: str = "hann", detr
     The window's coherent gain is divided out, so a sinusoid's line shows its amplitude. ``detrend`` removes
     the mean first (the static deflection would otherwise leak into the lowest bins).
     """
+    amp, n = _amplitudes(signal, fs, window, detrend)
+    return Spectrum(np.fft.rfftfreq(n, 1.0 / fs), amp, window="hann" if window == "hann" else "rect")
+
+
+def dominant_line(signal: np.ndarray, fs: float, fmin: float = 0.0, fmax: float = np.inf,
+                  window: str = "hann") -> tuple[float, float]:  # fmt: skip
+    """``amplitude_spectrum(signal, fs, window).peak(fmin, fmax)``, bit for bit, without building the frequency
+    axis or the selection mask: what a sweep asks of every run [Hz, signal's unit]."""
+    amp, n = _amplitudes(signal, fs, window, True)
+    if not fmin <= fmax:
+        raise InputError(f"no spectral bins in [{fmin:g}, {fmax:g}] Hz")
+    val = 1.0 / (n * (1.0 / fs))  # rfftfreq's bin spacing: bin k is at k·val
+    lo = _first_bin(fmin, val, amp.size)
+    hi = amp.size - 1 if fmax == np.inf else _first_bin(np.nextafter(fmax, np.inf), val, amp.size) - 1
+    if lo > hi:
+        raise InputError(f"no spectral bins in [{fmin:g}, {fmax:g}] Hz")
+    i = lo + int(np.argmax(amp[lo : hi + 1]))
+    return _refine(amp, i, i * val, val, "hann" if window == "hann" else "rect")
+
+
+def _first_bin(f: float, val: float, size: int) -> int:
+    """Smallest k in [0, size] with k·val ≥ f in floating point (k·val is monotone in k)."""
+    if not f > 0.0:
+        return 0
+    k = int(min(np.ceil(f / val), size))
+    while k > 0 and (k - 1) * val >= f:
+        k -= 1
+    while k < size and k * val < f:
+        k += 1
+    return k
+
+
+def _amplitudes(signal, fs: float, window: str, detrend: bool) -> tuple[np.ndarray, int]:
+    """One-sided amplitudes of the windowed DFT (coherent gain divided out), and the signal's length."""
     require_positive("fs", fs, "Hz")
     x = np.asarray(signal, dtype=float)
     if x.ndim != 1 or x.size < 8:
         raise InputError(f"signal must be 1-D with at least 8 samples, got shape {x.shape}")
-    if detrend:
-        x = x - x.mean()
     if window == "hann":
         w = _periodic_hann(x.size)
     elif window in ("rect", "boxcar", None):
         w = np.ones(x.size)
     else:
         raise InputError(f"window = {window!r} is not one of 'hann', 'rect'")
-    X = np.fft.rfft(x * w)
-    amp = np.abs(X) * 2.0 / w.sum()
+    if detrend:
+        x = x - x.mean()
+        x *= w  # in place on the detrended copy: the same products as x * w
+    else:
+        x = x * w
+    amp = np.abs(np.fft.rfft(x))
+    amp *= 2.0  # exact; then the division, as in |X|·2 / Σw
+    amp /= w.sum()
     amp[0] /= 2.0
     if x.size % 2 == 0:
         amp[-1] /= 2.0
-    return Spectrum(np.fft.rfftfreq(x.size, 1.0 / fs), amp, window="hann" if window == "hann" else "rect")
+    return amp, x.size
 
 
 def peak(frequency: np.ndarray, amplitude: np.ndarray, fmin: float = 0.0, fmax: float = np.inf, window="hann"):
@@ -95,18 +145,22 @@ def peak(frequency: np.ndarray, amplitude: np.ndarray, fmin: float = 0.0, fmax: 
     if sel.size == 0:
         raise InputError(f"no spectral bins in [{fmin:g}, {fmax:g}] Hz")
     i = sel[np.argmax(amplitude[sel])]
-    if not (0 < i < frequency.size - 1) or amplitude[i] <= 0:
-        return float(frequency[i]), float(amplitude[i])
-    df = frequency[1] - frequency[0]
+    return _refine(amplitude, i, frequency[i], frequency[1] - frequency[0], window)
+
+
+def _refine(amplitude: np.ndarray, i: int, fi: float, df: float, window: str) -> tuple[float, float]:
+    """(frequency [Hz], amplitude) of the line whose largest bin is i (at fi [Hz]; bins df [Hz] apart)."""
+    if not (0 < i < amplitude.size - 1) or amplitude[i] <= 0:
+        return float(fi), float(amplitude[i])
     left, mid, right = amplitude[i - 1 : i + 2]
     if window == "hann":
         side, a = (1, right / mid) if right >= left else (-1, left / mid)
         d = min(max((2 * a - 1) / (a + 1), 0.0), 0.5)
         gain = np.pi * d * (1 - d * d) / np.sin(np.pi * d) if d > 1e-12 else 1.0
-        return float(frequency[i] + side * d * df), float(mid * gain)
+        return float(fi + side * d * df), float(mid * gain)
     if min(left, right) <= 0:
-        return float(frequency[i]), float(mid)
+        return float(fi), float(mid)
     a, b, c = np.log([left, mid, right])
     denom = a - 2 * b + c
     shift = 0.5 * (a - c) / denom if denom < 0 else 0.0
-    return float(frequency[i] + shift * df), float(np.exp(b - 0.25 * (a - c) * shift))
+    return float(fi + shift * df), float(np.exp(b - 0.25 * (a - c) * shift))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..analysis.spectrum import amplitude_spectrum
+from ..analysis.spectrum import dominant_line
 from ..errors import InputError
 from ..integrators import get_solver
 from ..kernels import ProblemBatch, Status
@@ -186,8 +186,7 @@ def _metrics(spec, raw) -> dict[str, np.ndarray]:
         sec = raw["sections"][i][: plan["periods"]]  # on the step grid: exact
         res["peak_to_peak_x"][i], res["peak_to_peak_y"][i], res["mean_y"][i] = stats[i, :3]
         res["rms_velocity_x"][i], res["rms_velocity_y"][i] = stats[i, 3:]
-        res["dominant_frequency"][i] = amplitude_spectrum(raw["vy"][i, : plan["n_record"]],
-                                                          1.0 / plan["dt"]).peak(fmin=1.0)[0]  # fmt: skip
+        res["dominant_frequency"][i] = dominant_line(raw["vy"][i, : plan["n_record"]], 1.0 / plan["dt"], fmin=1.0)[0]
         for j, k in enumerate(SECTION_VARS):
             sections[k].append(sec[:, j])
         lam = lyap[i] if spec.lyapunov else None
