@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..analysis.spectrum import dominant_line
@@ -67,24 +69,56 @@ def integrate_chunk(spec: SweepSpec, chunk: int, threads: int | None = None, sta
     With ``spec.continuation`` the chunk's speed lines are integrated one speed at a time, all lines of the
     chunk together, each run from the final state of the previous speed of its line (see :func:`_warm_chain`).
     """
-    import numba
+    return prepare_chunk(spec, chunk, states).run(threads)
 
-    if threads is not None:
-        numba.set_num_threads(threads)
+
+def prepare_chunk(spec: SweepSpec, chunk: int, states: bool = False) -> "ChunkJob":
+    """A chunk ready for the kernel (:class:`ChunkJob`): the Python part of :func:`integrate_chunk`, which the
+    local runner does in its second thread while the previous chunk integrates."""
     runs = list(spec.chunk_runs(chunk))
     if spec.continuation is None:
-        return integrate_runs(spec, [spec.scenario(r) for r in runs], [False] * len(runs), states)
+        scenarios = [spec.scenario(r) for r in runs]
+        return ChunkJob(spec, runs, _prepare_runs(spec, scenarios, [False] * len(runs), states))
     if states:
         raise InputError("the states of a continuation sweep are not kept; run it without continuation")
-    return _warm_chain(spec, runs)
+    return ChunkJob(spec, runs, None)
+
+
+@dataclass
+class ChunkJob:
+    """One chunk's runs with their plans and packed batch (``prepared``; None for a continuation chunk, whose
+    speeds are prepared one after another from the states carried along its lines)."""
+
+    spec: SweepSpec
+    runs: list
+    prepared: dict | None
+
+    def run(self, threads: int | None = None) -> dict:
+        """Integrate (compiled, GIL released): the raw results that :func:`chunk_metrics` reads."""
+        import numba
+
+        if threads is not None:
+            numba.set_num_threads(threads)
+        if self.prepared is None:
+            return _warm_chain(self.spec, self.runs)
+        return _integrate_prepared(self.spec, **self.prepared)
 
 
 def integrate_runs(spec: SweepSpec, scenarios, warm, states: bool = False) -> dict:
     """Integrate the given scenarios as one batch (``warm``: per run, whether it starts from a carried state
     and so uses the spec's shorter warm transient; ``states``: keep every recorded state); the raw results of
     :func:`integrate_chunk`."""
+    return _integrate_prepared(spec, **_prepare_runs(spec, scenarios, warm, states))
+
+
+def _prepare_runs(spec: SweepSpec, scenarios, warm, states: bool) -> dict:
+    """The plans and the packed batch of the scenarios (everything before the kernel)."""
     plans = [spec.plan(s, warm=w) for s, w in zip(scenarios, warm)]
-    batch = ProblemBatch.from_scenarios(scenarios)
+    return {"plans": plans, "batch": ProblemBatch.from_scenarios(scenarios), "states": states,
+            "two_freq": np.array([_two_frequency(s) for s in scenarios])}  # fmt: skip
+
+
+def _integrate_prepared(spec: SweepSpec, plans, batch, states, two_freq) -> dict:
     solver = get_solver(spec.method)
     dt = np.array([p["dt"] for p in plans])
     n_transient = np.array([p["n_transient"] for p in plans])
@@ -92,7 +126,6 @@ def integrate_runs(spec: SweepSpec, scenarios, warm, states: bool = False) -> di
     per_period = [p["per_period"] for p in plans]
     n_out = int(n_record.max())
     lyap = np.full(len(plans), np.nan)
-    two_freq = np.array([_two_frequency(s) for s in scenarios])
     if solver.name == "rk4" and batch.lane_ready and not (spec.keep_tail or states):
         # The lane kernels keep only what the metrics read (ẏ, the sections, the statistics): the same
         # numbers as from the stored states, a quarter of the memory traffic.

@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import guards
 from ..kernels import Status
-from .engine import chunk_metrics, compute_chunk, integrate_chunk, tail_capacity
+from .engine import chunk_metrics, compute_chunk, prepare_chunk, tail_capacity
 from .spec import SweepSpec
 from .store import (ChunkWriter, StoreLock, check_store_path, create_or_resume, damaged_chunks, done_chunks,
                     mark_undone)
@@ -171,18 +171,31 @@ def _run_locked(spec, path, threads, dask, quiet, max_chunks) -> SweepReport:
 
 
 def _run_local(spec: SweepSpec, pending, threads, finish) -> None:
-    """Integrate chunk k + 1 (compiled, GIL released) while chunk k's metrics are computed and written."""
+    """Integrate chunk k (compiled, GIL released) while a second thread takes chunk k − 1's metrics, writes
+    them, and prepares chunk k + 1 (its scenarios, plans and packed batch).
+
+    All the Python of a chunk runs in that thread while the kernel holds both cores, so the kernel never waits
+    for the interpreter lock to start: preparing a chunk in the main thread, against the metrics thread's
+    Python, left a core idle for about 5 % of the sweep (measured as CPU time over wall time).
+    """
     from concurrent.futures import ThreadPoolExecutor
 
+    if not pending:
+        return
+
+    def after(chunk, raw, upcoming):
+        if raw is not None:
+            finish(chunk, chunk_metrics(spec, raw))  # in chunk order: one worker
+        return prepare_chunk(spec, upcoming) if upcoming is not None else None
+
     with ThreadPoolExecutor(max_workers=1) as pool:
-        previous = None
-        for chunk in pending:
-            raw = integrate_chunk(spec, chunk, threads)
-            if previous is not None:
-                previous.result()  # write in order; re-raise any error
-            previous = pool.submit(lambda c, r: finish(c, chunk_metrics(spec, r)), chunk, raw)
-        if previous is not None:
-            previous.result()
+        job = prepare_chunk(spec, pending[0])
+        side = pool.submit(after, None, None, pending[1] if len(pending) > 1 else None)
+        for i, chunk in enumerate(pending):
+            raw = job.run(threads)
+            job = side.result()  # chunk i − 1 written (or its error raised here), chunk i + 1 prepared
+            side = pool.submit(after, chunk, raw, pending[i + 2] if i + 2 < len(pending) else None)
+        side.result()
 
 
 def check_scheduler(address: str, timeout: float = 3.0) -> None:
