@@ -217,3 +217,56 @@ def test_sweep_method_comes_from_the_solver_registry():
     assert SweepSpec(method="newmark").method == "newmark"
     with pytest.raises(ValueError, match="scipy"):
         SweepSpec(method="scipy")  # registered, but not a batch solver
+
+
+class _Job:
+    def __init__(self, chunk, log):
+        self.chunk, self.log = chunk, log
+
+    def run(self, threads=None):
+        self.log.append(("run", self.chunk))
+        if self.chunk == "bad run":
+            raise RuntimeError("kernel failed")
+        return f"raw {self.chunk}"
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 5])
+def test_overlapped_chunks_are_prepared_run_and_consumed_once_in_order(n):
+    from bearingsim.sweep.runner import run_overlapped
+
+    log, consumed = [], []
+
+    def prepare(c):
+        log.append(("prepare", c))
+        return _Job(c, log)
+
+    run_overlapped(list(range(n)), prepare, lambda c, raw: consumed.append((c, raw)))
+    assert consumed == [(c, f"raw {c}") for c in range(n)]
+    assert [c for what, c in log if what == "prepare"] == list(range(n))
+    assert [c for what, c in log if what == "run"] == list(range(n))
+    for c in range(1, n):  # chunk c is prepared before it runs, and only after chunk c − 2 ran
+        assert log.index(("prepare", c)) < log.index(("run", c))
+        if c >= 2:
+            assert log.index(("run", c - 2)) < log.index(("prepare", c))
+
+
+@pytest.mark.parametrize("fail", ["consume", "prepare", "run"])
+def test_overlapped_chunks_raise_the_first_error_and_keep_what_was_consumed(fail):
+    from bearingsim.sweep.runner import run_overlapped
+
+    consumed = []
+
+    def prepare(c):
+        if fail == "prepare" and c == 2:
+            raise OSError("no room on the disk")
+        return _Job("bad run" if fail == "run" and c == 2 else c, [])
+
+    def consume(c, raw):
+        if fail == "consume" and c == 2:
+            raise OSError("store write failed")
+        consumed.append(c)
+
+    with pytest.raises((OSError, RuntimeError)):
+        run_overlapped(list(range(5)), prepare, consume)
+    # Every chunk integrated before the failure is kept (a chunk that cannot be prepared is not integrated).
+    assert consumed == [0, 1]

@@ -171,13 +171,19 @@ def _run_locked(spec, path, threads, dask, quiet, max_chunks) -> SweepReport:
 
 
 def _run_local(spec: SweepSpec, pending, threads, finish) -> None:
-    """Integrate chunk k (compiled, GIL released) while a second thread takes chunk k − 1's metrics, writes
-    them, and prepares chunk k + 1 (its scenarios, plans and packed batch).
+    """Every pending chunk on this machine (:func:`run_overlapped`): integrated, then its metrics written."""
+    run_overlapped(pending, lambda chunk: prepare_chunk(spec, chunk),
+                   lambda chunk, raw: finish(chunk, chunk_metrics(spec, raw)), threads)
 
-    All the Python of a chunk runs in that thread while the kernel holds both cores, so the kernel never waits
-    for the interpreter lock to start: preparing a chunk in the main thread, against the metrics thread's
-    Python, left a core idle for about 5 % of the sweep (measured as CPU time over wall time).
-    """
+
+def run_overlapped(pending, prepare, consume, threads=None) -> None:
+    """Integrate chunk k (``prepare(k).run(threads)``: compiled, GIL released) while a second thread calls
+    ``consume(k − 1, raw)`` (in chunk order) and then prepares chunk k + 1; an error in either is raised here.
+
+    All the Python of a chunk runs in that thread while the kernel holds the cores, so a kernel never waits
+    for the interpreter lock to start: preparing a chunk in the main thread, against the second thread's
+    Python, left the kernel waiting at every chunk (a third of the full study: 8.42 → 8.19 s median over six
+    alternating runs, 9.99 → 9.31 s in another six)."""
     from concurrent.futures import ThreadPoolExecutor
 
     if not pending:
@@ -185,15 +191,23 @@ def _run_local(spec: SweepSpec, pending, threads, finish) -> None:
 
     def after(chunk, raw, upcoming):
         if raw is not None:
-            finish(chunk, chunk_metrics(spec, raw))  # in chunk order: one worker
-        return prepare_chunk(spec, upcoming) if upcoming is not None else None
+            consume(chunk, raw)
+        if upcoming is None:
+            return None
+        try:
+            return prepare(upcoming)
+        except Exception as e:  # raised once the chunk integrated meanwhile is consumed too
+            return e
 
     with ThreadPoolExecutor(max_workers=1) as pool:
-        job = prepare_chunk(spec, pending[0])
+        job = prepare(pending[0])
         side = pool.submit(after, None, None, pending[1] if len(pending) > 1 else None)
         for i, chunk in enumerate(pending):
             raw = job.run(threads)
-            job = side.result()  # chunk i − 1 written (or its error raised here), chunk i + 1 prepared
+            job = side.result()  # chunk i − 1 consumed (or its error raised here), chunk i + 1 prepared
+            if isinstance(job, Exception):
+                pool.submit(after, chunk, raw, None).result()
+                raise job
             side = pool.submit(after, chunk, raw, pending[i + 2] if i + 2 < len(pending) else None)
         side.result()
 

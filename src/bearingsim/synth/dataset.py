@@ -250,21 +250,14 @@ def run_dataset(spec: DatasetSpec, path, threads: int | None = None, dask: str |
 
 
 def _run_local(spec: DatasetSpec, pending, threads, finish) -> None:
-    """Integrate chunk k + 1 (compiled, GIL released) while chunk k is acquired and written."""
-    from concurrent.futures import ThreadPoolExecutor
-
-    from ..sweep.engine import integrate_chunk
+    """Every pending chunk on this machine, as a sweep's (:func:`..sweep.runner.run_overlapped`): integrated,
+    then acquired through the measurement chain and written."""
+    from ..sweep.engine import prepare_chunk
+    from ..sweep.runner import run_overlapped
 
     background = load_background(spec)
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        previous = None
-        for chunk in pending:
-            raw = integrate_chunk(spec.sweep, chunk, threads, states=True)
-            if previous is not None:
-                previous.result()  # write in order; re-raise any error
-            previous = pool.submit(lambda c, r: finish(c, acquire_chunk(spec, c, r, background)), chunk, raw)
-        if previous is not None:
-            previous.result()
+    run_overlapped(pending, lambda chunk: prepare_chunk(spec.sweep, chunk, states=True),
+                   lambda chunk, raw: finish(chunk, acquire_chunk(spec, chunk, raw, background)), threads)
 
 
 def _chunk_task(spec_json: str, chunk: int):
