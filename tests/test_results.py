@@ -60,6 +60,22 @@ def test_dominant_line_equals_the_spectrums_peak(n, fs, seed, kind, fmin, width,
     assert np.array(got).view(np.int64).tolist() == np.array(expected).view(np.int64).tolist()
 
 
+def test_dominant_line_matches_with_numpy_scalars_and_extreme_bands():
+    # float32 fs, fmin, fmax (compared in float64, as the frequency axis is), bands at the float limits: the
+    # same floats as the full spectrum's peak, and no overflow warning (pytest turns none into errors here).
+    import warnings
+
+    x = np.random.default_rng(3).standard_normal(9)
+    cases = [(7.3, np.float32(0.0), np.float32(0.8111111)), (np.float32(7.3), 1.0, np.inf),
+             (10.0, 0.0, np.finfo(float).max), (10.0, 5e-324, 1e308),
+             (np.float16(12.0), np.float32(1.0), np.float64(4.0))]
+    for fs, fmin, fmax in cases:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            got = dominant_line(x, fs, fmin, fmax)
+        assert got == amplitude_spectrum(x, fs).peak(fmin, fmax), (fs, fmin, fmax)
+
+
 def test_stroboscopic_hermite_is_fourth_order():
     t = np.linspace(0, 1, 201)
     q, dq = np.sin(7 * t), 7 * np.cos(7 * t)

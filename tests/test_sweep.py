@@ -270,3 +270,26 @@ def test_overlapped_chunks_raise_the_first_error_and_keep_what_was_consumed(fail
         run_overlapped(list(range(5)), prepare, consume)
     # Every chunk integrated before the failure is kept (a chunk that cannot be prepared is not integrated).
     assert consumed == [0, 1]
+
+
+def test_overlapped_chunks_keep_the_integrated_chunk_and_every_error():
+    from bearingsim.sweep.runner import run_overlapped
+
+    consumed = []
+
+    def prepare(c):  # not an Exception: still raised only after chunk 1, integrated meanwhile, is kept
+        if c == 2:
+            raise KeyboardInterrupt
+        return _Job(c, [])
+
+    with pytest.raises(KeyboardInterrupt):
+        run_overlapped(range(5), prepare, lambda c, raw: consumed.append(c))  # any iterable of chunks
+    assert consumed == [0, 1]
+
+    def consume(c, raw):
+        if c == 1:
+            raise OSError("store write failed")
+
+    with pytest.raises(RuntimeError, match="kernel failed") as info:  # chunk 2's kernel fails while 1 is written
+        run_overlapped(range(5), lambda c: _Job("bad run" if c == 2 else c, []), consume)
+    assert any("store write failed" in note for note in info.value.__notes__)

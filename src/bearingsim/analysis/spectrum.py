@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -87,23 +88,30 @@ def dominant_line(signal: np.ndarray, fs: float, fmin: float = 0.0, fmax: float 
     amp, n = _amplitudes(signal, fs, window, True)
     if not fmin <= fmax:
         raise InputError(f"no spectral bins in [{fmin:g}, {fmax:g}] Hz")
-    val = 1.0 / (n * (1.0 / fs))  # rfftfreq's bin spacing: bin k is at k·val
-    lo = _first_bin(fmin, val, amp.size)
-    hi = amp.size - 1 if fmax == np.inf else _first_bin(np.nextafter(fmax, np.inf), val, amp.size) - 1
+    # rfftfreq's bin spacing, in fs's own precision (as rfftfreq computes it), then bin k is at k·val in float64
+    # — as the frequency axis is, and as it is compared with fmin and fmax.
+    val = float(1.0 / (n * (1.0 / fs)))
+    fmin, fmax = float(fmin), float(fmax)
+    lo = _first_bin(fmin, val, amp.size, above=False)
+    hi = _first_bin(fmax, val, amp.size, above=True) - 1
     if lo > hi:
         raise InputError(f"no spectral bins in [{fmin:g}, {fmax:g}] Hz")
     i = lo + int(np.argmax(amp[lo : hi + 1]))
     return _refine(amp, i, i * val, val, "hann" if window == "hann" else "rect")
 
 
-def _first_bin(f: float, val: float, size: int) -> int:
-    """Smallest k in [0, size] with k·val ≥ f in floating point (k·val is monotone in k)."""
-    if not f > 0.0:
+def _first_bin(f: float, val: float, size: int, above: bool) -> int:
+    """Smallest k in [0, size] with k·val ≥ f (``above``: k·val > f) in floating point, k·val being monotone
+    in k (Python floats: an overflow gives inf, without a warning)."""
+    beyond = (lambda k: k * val > f) if above else (lambda k: k * val >= f)
+    if beyond(0):
         return 0
-    k = int(min(np.ceil(f / val), size))
-    while k > 0 and (k - 1) * val >= f:
+    if f != f:  # NaN: no bin is beyond it
+        return size
+    k = int(min(math.ceil(f / val) if f / val < size else size, size))
+    while k > 0 and beyond(k - 1):
         k -= 1
-    while k < size and k * val < f:
+    while k < size and not beyond(k):
         k += 1
     return k
 

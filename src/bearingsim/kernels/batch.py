@@ -44,11 +44,13 @@ def largest_lyapunov_batch(U0, t0, dt, n_transient, n_record, renorm_every, P, b
         fail_time[i] = ft
 
 
-@njit(cache=True, parallel=True, nogil=True)
+@njit(cache=True, nogil=True)
 def record_statistics(out_U, n_record, stats):
     """Per run, over its first n_record samples: peak-to-peak x, y, mean y, RMS ẋ, ẏ about their means (one
-    pass, parallel over runs). stats columns: ptp_x, ptp_y, mean_y, rms_vx, rms_vy."""
-    for i in prange(out_U.shape[0]):
+    pass). stats columns: ptp_x, ptp_y, mean_y, rms_vx, rms_vy. Serial: a sweep's second thread calls it while
+    the main thread's kernel holds numba's thread pool, and concurrent parallel launches from two threads abort
+    under numba's workqueue threading layer (the one left where neither OpenMP nor TBB is installed)."""
+    for i in range(out_U.shape[0]):
         n = n_record[i]
         xmin = xmax = out_U[i, 0, 0]
         ymin = ymax = out_U[i, 0, 1]

@@ -186,6 +186,7 @@ def run_overlapped(pending, prepare, consume, threads=None) -> None:
     alternating runs, 9.99 → 9.31 s in another six)."""
     from concurrent.futures import ThreadPoolExecutor
 
+    pending = list(pending)
     if not pending:
         return
 
@@ -196,17 +197,28 @@ def run_overlapped(pending, prepare, consume, threads=None) -> None:
             return None
         try:
             return prepare(upcoming)
-        except Exception as e:  # raised once the chunk integrated meanwhile is consumed too
+        except BaseException as e:  # raised once the chunk integrated meanwhile is consumed too
             return e
+
+    def settle(side, error):
+        """Wait for the second thread's task; a failure of its own is added to ``error``'s notes, not lost."""
+        try:
+            side.result()
+        except BaseException as other:
+            error.add_note(f"meanwhile the previous chunk failed too: {other!r}")
 
     with ThreadPoolExecutor(max_workers=1) as pool:
         job = prepare(pending[0])
         side = pool.submit(after, None, None, pending[1] if len(pending) > 1 else None)
         for i, chunk in enumerate(pending):
-            raw = job.run(threads)
+            try:
+                raw = job.run(threads)
+            except BaseException as e:
+                settle(side, e)  # the chunk before this one is consumed first
+                raise
             job = side.result()  # chunk i − 1 consumed (or its error raised here), chunk i + 1 prepared
-            if isinstance(job, Exception):
-                pool.submit(after, chunk, raw, None).result()
+            if isinstance(job, BaseException):
+                settle(pool.submit(after, chunk, raw, None), job)
                 raise job
             side = pool.submit(after, chunk, raw, pending[i + 2] if i + 2 < len(pending) else None)
         side.result()
