@@ -293,3 +293,20 @@ def test_overlapped_chunks_keep_the_integrated_chunk_and_every_error():
     with pytest.raises(RuntimeError, match="kernel failed") as info:  # chunk 2's kernel fails while 1 is written
         run_overlapped(range(5), lambda c: _Job("bad run" if c == 2 else c, []), consume)
     assert any("store write failed" in note for note in info.value.__notes__)
+
+
+def test_kernel_batches_of_several_chunks_change_nothing(tmp_path, monkeypatch):
+    # Three store chunks a kernel call (two runs each, the last one short) against one: the same store.
+    from bearingsim.sweep import runner
+
+    spec = small_spec(chunk_size=2, axes={"case": ["normal", "outer", "ball"], "clearance": [5e-6],
+                                          "rpm": [1200.0, 2500.0, 4000.0]})  # fmt: skip
+    assert runner.kernel_batch(spec, threads=2) >= 2  # a 2-run chunk is far below 4 lane groups a thread
+    monkeypatch.setattr(runner, "kernel_batch", lambda spec, threads=None: 1)
+    run_sweep(spec, tmp_path / "one.zarr", quiet=True)
+    monkeypatch.setattr(runner, "kernel_batch", lambda spec, threads=None: 3)
+    run_sweep(spec, tmp_path / "three.zarr", quiet=True)
+    a, b = open_sweep(tmp_path / "one.zarr"), open_sweep(tmp_path / "three.zarr")
+    assert spec.n_chunks == 5
+    for v in a.data_vars:
+        np.testing.assert_array_equal(a[v].values, b[v].values, err_msg=v)

@@ -72,16 +72,32 @@ def integrate_chunk(spec: SweepSpec, chunk: int, threads: int | None = None, sta
     return prepare_chunk(spec, chunk, states).run(threads)
 
 
-def prepare_chunk(spec: SweepSpec, chunk: int, states: bool = False) -> "ChunkJob":
+def prepare_chunk(spec: SweepSpec, chunk, states: bool = False) -> "ChunkJob":
     """A chunk ready for the kernel (:class:`ChunkJob`): the Python part of :func:`integrate_chunk`, which the
-    local runner does in its second thread while the previous chunk integrates."""
-    runs = list(spec.chunk_runs(chunk))
+    local runner does in its second thread while the previous chunk integrates. ``chunk``: a chunk number, or
+    a list of them to integrate as one batch (:func:`split_raw` parts the result again); not with continuation.
+    """
+    chunks = [chunk] if np.ndim(chunk) == 0 else list(chunk)
+    runs = [r for c in chunks for r in spec.chunk_runs(c)]
     if spec.continuation is None:
         scenarios = [spec.scenario(r) for r in runs]
         return ChunkJob(spec, runs, _prepare_runs(spec, scenarios, [False] * len(runs), states))
     if states:
         raise InputError("the states of a continuation sweep are not kept; run it without continuation")
+    if len(chunks) > 1:
+        raise InputError("a continuation sweep integrates its chunks one at a time (their lines are sequential)")
     return ChunkJob(spec, runs, None)
+
+
+def split_raw(raw: dict, sizes) -> list[dict]:
+    """The raw results of a batch of chunks (:func:`prepare_chunk` with a list) as one dict per chunk, of
+    ``sizes`` runs each, in order: every entry is per run, so each chunk takes its rows (its metrics read each
+    run's own record length, so they equal those of the chunk integrated alone)."""
+    if len(sizes) == 1:
+        return [raw]
+    edges = np.cumsum([0, *sizes])
+    assert all(len(v) == edges[-1] for v in raw.values()), "every raw entry is per run"
+    return [{k: v[a:b] for k, v in raw.items()} for a, b in zip(edges[:-1], edges[1:])]
 
 
 @dataclass

@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import guards
 from ..kernels import Status
-from .engine import chunk_metrics, compute_chunk, prepare_chunk, tail_capacity
+from .engine import chunk_metrics, compute_chunk, prepare_chunk, split_raw, tail_capacity
 from .spec import SweepSpec
 from .store import (ChunkWriter, StoreLock, check_store_path, create_or_resume, damaged_chunks, done_chunks,
                     mark_undone)
@@ -171,9 +171,42 @@ def _run_locked(spec, path, threads, dask, quiet, max_chunks) -> SweepReport:
 
 
 def _run_local(spec: SweepSpec, pending, threads, finish) -> None:
-    """Every pending chunk on this machine (:func:`run_overlapped`): integrated, then its metrics written."""
-    run_overlapped(pending, lambda chunk: prepare_chunk(spec, chunk),
-                   lambda chunk, raw: finish(chunk, chunk_metrics(spec, raw)), threads)
+    """Every pending chunk on this machine (:func:`run_overlapped`), :func:`kernel_batch` chunks to a kernel
+    call: integrated, then each chunk's metrics written."""
+    per = kernel_batch(spec, threads)
+    batches = [pending[i : i + per] for i in range(0, len(pending), per)]
+
+    def consume(chunks, raw):
+        for chunk, part in zip(chunks, split_raw(raw, [len(spec.chunk_runs(c)) for c in chunks])):
+            finish(chunk, chunk_metrics(spec, part))
+
+    run_overlapped(batches, lambda chunks: prepare_chunk(spec, chunks), consume, threads)
+
+
+#: Lane groups (of :data:`bearingsim.kernels.lanes.LANES` runs) per thread in one kernel call of a local sweep.
+#: The second thread's metrics and store share a core with one kernel thread, which then ends after the other;
+#: with more groups a call the wait is a smaller part of it. A third of the full study on 2 cores, 64-run
+#: chunks two to a call against one, alternating in one process: median 10.25 → 10.11 s (6 of 8 pairs faster)
+#: and 10.75 → 10.24 s (5 of 6); four to a call was no better than two.
+GROUPS_PER_THREAD = 4
+
+
+def kernel_batch(spec: SweepSpec, threads: int | None = None) -> int:
+    """Store chunks integrated in one kernel call: enough for :data:`GROUPS_PER_THREAD` lane groups a thread,
+    as long as their buffers stay within a quarter of the available memory; 1 for a continuation sweep. The
+    store's chunks, and every number, are the same whatever the batch (tests/test_sweep.py)."""
+    import numba
+
+    from ..kernels.lanes import LANES
+
+    if spec.continuation is not None:
+        return 1
+    t = threads if threads is not None else numba.get_num_threads()
+    per = max(1, -(-GROUPS_PER_THREAD * LANES * t // spec.chunk_size))
+    chunk_bytes = memory_estimate(spec)["chunk"]
+    while per > 1 and per * chunk_bytes > 0.25 * _available_memory():
+        per -= 1
+    return per
 
 
 def run_overlapped(pending, prepare, consume, threads=None) -> None:
