@@ -108,7 +108,8 @@ def _first_bin(f: float, val: float, size: int, above: bool) -> int:
         return 0
     if f != f:  # NaN: no bin is beyond it
         return size
-    k = int(min(math.ceil(f / val) if f / val < size else size, size))
+    q = f / val
+    k = math.ceil(q) if q < size else size
     while k > 0 and beyond(k - 1):
         k -= 1
     while k < size and not beyond(k):

@@ -102,8 +102,9 @@ def split_raw(raw: dict, sizes) -> list[dict]:
 
 @dataclass
 class ChunkJob:
-    """One chunk's runs with their plans and packed batch (``prepared``; None for a continuation chunk, whose
-    speeds are prepared one after another from the states carried along its lines)."""
+    """The runs of one chunk (or of a batch of chunks) with their plans and packed batch (``prepared``; None for
+    a continuation chunk, whose speeds are prepared one after another from the states carried along its
+    lines)."""
 
     spec: SweepSpec
     runs: list
