@@ -8,6 +8,7 @@ import pytest
 
 import bearingsim as bs
 from bearingsim.kernels import Options, Problem, ProblemBatch, lanes
+from bearingsim.kernels.worksharing import fetch_add
 from bearingsim.speed_profile import SpeedProfile
 from bearingsim.structure import StructuralPath
 
@@ -105,6 +106,41 @@ def test_lane_groups_sort_by_steps_and_pad():
     flat = groups.reshape(-1)
     assert sorted(flat[flat >= 0]) == list(range(23)) and np.all(flat[23:] == -1)
     assert flat[0] == 1 and flat[22] == 0  # fewest steps first, most last
+
+
+@numba.njit(parallel=True)
+def _take_all(n, counter, out):
+    for i in numba.prange(n):
+        out[i] = fetch_add(counter, 1)
+
+
+def test_fetch_add_hands_out_every_value_once_under_contention():
+    """The lane groups' shared counter (kernels/worksharing.py): all threads incrementing it at once."""
+    n = 200_000
+    counter, out = np.array([7], dtype=np.int64), np.empty(n, dtype=np.int64)
+    _take_all(n, counter, out)
+    assert counter[0] == 7 + n
+    np.testing.assert_array_equal(np.sort(out), np.arange(7, 7 + n))
+
+
+def test_more_threads_than_lane_groups_change_nothing():
+    dt, nsteps = plans(duration=0.005)
+    b = ProblemBatch.from_scenarios(SCENARIOS)
+    groups = lanes.lane_groups(nsteps)
+    results = []
+    for threads in (1, groups.shape[0], 3 * groups.shape[0]):
+        rec = lanes.empty_record(len(SCENARIOS), 0, int(nsteps.max()), stats=True, final=True)
+        counters = np.zeros((len(SCENARIOS), lanes.N_COUNTERS), dtype=np.int64)
+        status, fail_time = np.zeros(len(SCENARIOS), dtype=np.int64), np.zeros(len(SCENARIOS))
+        lanes.integrate_lanes(groups, threads, b.initial_state, 0.0, dt, nsteps, np.ones_like(nsteps), b.params,
+                              b.balls, b.windows, b.n_win, Options().packed(), rec, counters, status,
+                              fail_time)  # fmt: skip
+        vy = np.where(np.arange(rec[1].shape[1]) < nsteps[:, None], rec[1], 0.0)  # each run's own record
+        results.append((vy, rec[4], rec[5], counters, status))
+    assert np.all(results[0][3][:, lanes.C_STEPS] == nsteps)  # every run integrated, once
+    for other in results[1:]:
+        for a, b_ in zip(results[0], other):
+            np.testing.assert_array_equal(a, b_)
 
 
 def test_structural_and_profiled_batches_keep_the_per_run_kernel():

@@ -36,6 +36,7 @@ from .layout import (C_EVENTS, C_NFEV, C_STEPS, C_SUBSTEPS, N_COUNTERS, N_PARAMS
 from .rhs import acceleration, rotor_tangent_column
 from .steppers import half_step_rotations, step_angles
 from .windows import fire_events, open_windows, time_at_phase, update_depth
+from .worksharing import fetch_add
 
 #: Runs per lane group. The compiler vectorises the lane loops 4 wide and interleaves 4 (so 16 lanes fill one
 #: vector iteration; with 8 the lanes ran the scalar remainder loop: 0.5 of the 16-lane speed, measured).
@@ -516,25 +517,38 @@ def lane_groups(nsteps) -> np.ndarray:
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def integrate_lanes(groups, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec, counters, status,
-                    fail_time):  # fmt: skip
-    """:func:`.batch.integrate_batch` for RK4 of the 2-DOF model at constant speed, a group of lanes per
-    thread: the same numbers, run for run (save_every = 1), into the record ``rec`` (:func:`_record`)."""
-    for g in prange(groups.shape[0]):
-        run_group(groups[g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec, counters,
-                  status, fail_time, None)  # fmt: skip
+def integrate_lanes(groups, threads, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec, counters,
+                    status, fail_time):  # fmt: skip
+    """:func:`.batch.integrate_batch` for RK4 of the 2-DOF model at constant speed, in lane groups (``groups``,
+    :func:`lane_groups`) shared among ``threads`` threads, the longest first, each thread taking the next group
+    when it is done (:mod:`.worksharing`): the same numbers, run for run (save_every = 1), into the record
+    ``rec`` (:func:`_record`)."""
+    taken = np.zeros(1, dtype=np.int64)
+    G = groups.shape[0]
+    for _ in prange(threads):  # a loop a thread, each taking the next group while one is left (.worksharing)
+        g = fetch_add(taken, 1)
+        while g < G:
+            run_group(groups[G - 1 - g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec,
+                      counters, status, fail_time, None)  # fmt: skip
+            g = fetch_add(taken, 1)
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def integrate_lyapunov_lanes(groups, U0, t0, dt, n_transient, n_record, renorm_every, save_from, P, balls, windows,
-                             n_win, options, rec, counters, lam, status, fail_time):  # fmt: skip
-    """:func:`.drivers.integrate_lyapunov` for every row, in lanes: the record (:func:`_record`) and λ1 [1/s] of
-    each run in one pass, the numbers of the single-run driver run for run."""
+def integrate_lyapunov_lanes(groups, threads, U0, t0, dt, n_transient, n_record, renorm_every, save_from, P, balls,
+                             windows, n_win, options, rec, counters, lam, status, fail_time):  # fmt: skip
+    """:func:`.drivers.integrate_lyapunov` for every row, in lanes shared among threads as
+    :func:`integrate_lanes`: the record (:func:`_record`) and λ1 [1/s] of each run in one pass, the numbers of
+    the single-run driver run for run."""
     nsteps = n_transient + n_record
     log_sum = np.zeros(U0.shape[0])
-    for g in prange(groups.shape[0]):
-        run_group(groups[g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec, counters,
-                  status, fail_time, (n_transient, renorm_every, log_sum))  # fmt: skip
+    taken = np.zeros(1, dtype=np.int64)
+    G = groups.shape[0]
+    for _ in prange(threads):
+        g = fetch_add(taken, 1)
+        while g < G:
+            run_group(groups[G - 1 - g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec,
+                      counters, status, fail_time, (n_transient, renorm_every, log_sum))  # fmt: skip
+            g = fetch_add(taken, 1)
     for i in range(U0.shape[0]):
         lam[i] = log_sum[i] / (n_record[i] * dt[i]) if status[i] == STATUS_OK else np.nan
 

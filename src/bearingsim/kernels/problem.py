@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 
 from .. import speed_profile
@@ -323,9 +324,10 @@ class ProblemBatch:
         dt, nsteps = np.asarray(dt, dtype=float), np.asarray(nsteps, dtype=np.int64)
         if method == "rk4" and self.lane_ready:
             rec = (out_U, *lanes.empty_record(n)[1:])
-            lanes.integrate_lanes(lanes.lane_groups(nsteps), self.initial_state, 0.0, dt, nsteps,
-                                  np.asarray(save_from, dtype=np.int64), self.params, self.balls, self.windows,
-                                  self.n_win, options.packed(), rec, counters, status, fail_time)  # fmt: skip
+            lanes.integrate_lanes(lanes.lane_groups(nsteps), numba.get_num_threads(), self.initial_state, 0.0, dt,
+                                  nsteps, np.asarray(save_from, dtype=np.int64), self.params, self.balls,
+                                  self.windows, self.n_win, options.packed(), rec, counters, status,
+                                  fail_time)  # fmt: skip
             return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}
         out_t = np.empty((n, n_out))
         batch.integrate_batch(METHOD_CODES[method], self.initial_state, 0.0, dt, nsteps, 1,
@@ -374,9 +376,10 @@ class ProblemBatch:
         if lyapunov:
             self._lyapunov_lanes(dt, n_transient, n_record, per_period, options, rec, counters, lam, status, fail_time)
         else:
-            lanes.integrate_lanes(lanes.lane_groups(n_transient + n_record), self.initial_state, 0.0, dt,
-                                  n_transient + n_record, n_transient + 1, self.params, self.balls, self.windows,
-                                  self.n_win, options.packed(), rec, counters, status, fail_time)  # fmt: skip
+            lanes.integrate_lanes(lanes.lane_groups(n_transient + n_record), numba.get_num_threads(),
+                                  self.initial_state, 0.0, dt, n_transient + n_record, n_transient + 1, self.params,
+                                  self.balls, self.windows, self.n_win, options.packed(), rec, counters, status,
+                                  fail_time)  # fmt: skip
         _, vy, sections, _, stats, final = rec
         return {"vy": vy, "sections": sections, "stats": stats, "final": final, "status": status,
                 "fail_time": fail_time, "steps": counters[:, C_STEPS].copy(), "lam": lam}  # fmt: skip
@@ -392,8 +395,8 @@ class ProblemBatch:
         """RK4 with one tangent vector in lanes, recording (``rec``, lanes.empty_record) the steps after the
         transient."""
         n_transient, n_record = np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64)
-        lanes.integrate_lyapunov_lanes(lanes.lane_groups(n_transient + n_record), self.initial_state, 0.0,
-                                       np.asarray(dt, dtype=float), n_transient, n_record,
+        lanes.integrate_lyapunov_lanes(lanes.lane_groups(n_transient + n_record), numba.get_num_threads(),
+                                       self.initial_state, 0.0, np.asarray(dt, dtype=float), n_transient, n_record,
                                        np.asarray(renorm_every, dtype=np.int64), n_transient + 1, self.params,
                                        self.balls, self.windows, self.n_win, options.packed(), rec, counters, lam,
                                        status, fail_time)  # fmt: skip

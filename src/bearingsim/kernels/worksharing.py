@@ -1,0 +1,47 @@
+"""Work sharing for the lane kernels: each thread takes the next lane group from a shared counter.
+
+numba's ``prange`` hands each thread one fixed, contiguous block of the iterations (static scheduling; under
+the OpenMP layer ``numba.parallel_chunksize`` does not change that: 8 iterations of costs 1,1,1,1,3,3,3,3 on 2
+threads took 0.43 s with chunk size 0 or 1, and 0.30 s interleaved as 1,3,1,3,…, measured). A thread slowed by
+other work — a sweep's metrics and store run on a second Python thread beside the kernel, and a shared
+machine has other tenants — then keeps the others waiting at the end of every call. Here every thread loops
+over :func:`fetch_add` on one counter instead, so a thread that is held back simply takes fewer groups.
+
+Which thread integrates a group never changes a number: the lanes of a group are independent runs, and each
+writes only its own rows (``tests/test_lanes.py`` compares thread counts bit for bit).
+"""
+
+from __future__ import annotations
+
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
+
+
+@intrinsic
+def _atomic_add(typingctx, counter, value):
+    """counter[0] += value as one atomic read-modify-write (sequentially consistent); returns the old value.
+    ``counter``: a 1-d int64 array, ``value``: an integer."""
+    if not (isinstance(counter, types.Array) and counter.ndim == 1 and counter.dtype == types.int64):
+        return None
+    if not isinstance(value, types.Integer):
+        return None
+    sig = types.int64(counter, value)
+
+    def codegen(context, builder, signature, args):
+        ary_t, value_t = signature.args
+        ary = context.make_array(ary_t)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, ary_t, ary, [context.get_constant(types.intp, 0)])
+        v = context.cast(builder, args[1], value_t, types.int64)
+        return builder.atomic_rmw("add", ptr, v, "seq_cst")
+
+    return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def fetch_add(counter, value):
+    """Atomically add ``value`` to ``counter[0]`` (a 1-d int64 array) and return the value it had."""
+    return _atomic_add(counter, value)
+
+
+__all__ = ["fetch_add"]
