@@ -1,15 +1,18 @@
-"""Many runs at once (one thread per run, ``prange``): row i of every array is run i. Used where the lane
-kernels of :mod:`.lanes` do not apply (Newmark, the structural path, speed profiles). Each run calls the same
-driver as a single run with its own parameters, so a run's numbers do not depend on the thread count, on
-which runs share a batch, or on the batch size."""
+"""Many runs at once (a run at a time per thread, ``threads`` threads each taking the next run, the longest
+first, :mod:`.worksharing`): row i of every array is run i. Used where the lane kernels of :mod:`.lanes` do not
+apply (Newmark, the structural path, speed profiles). Each run calls the same driver as a single run with its
+own parameters, so a run's numbers do not depend on the thread count, on which runs share a batch, or on the
+batch size."""
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit, prange
 
 from .drivers import integrate, largest_lyapunov
+from .worksharing import fetch_add
 
 
 @njit(cache=True, inline="always")
@@ -20,28 +23,40 @@ def _windows_of(i, windows, n_win):
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def integrate_batch(method, U0, t0, dt, nsteps, save_every, save_from, P, balls, windows, n_win, options, out_t,
-                    out_U, counters, status, fail_time):  # fmt: skip
+def integrate_batch(threads, method, U0, t0, dt, nsteps, save_every, save_from, P, balls, windows, n_win, options,
+                    out_t, out_U, counters, status, fail_time):  # fmt: skip
     """:func:`bearingsim.kernels.drivers.integrate` for every row: per-run U0, dt, nsteps, save_from,
-    parameters P, windows (2-D, ``n_win`` used per row), outputs and counters."""
-    for i in prange(U0.shape[0]):
-        st, ft = integrate(method, U0[i], t0, dt[i], nsteps[i], save_every, save_from[i], P[i], balls,
-                           _windows_of(i, windows, n_win), options, out_t[i], out_U[i], counters[i])  # fmt: skip
-        status[i] = st
-        fail_time[i] = ft
+    parameters P, windows (2-D, ``n_win`` used per row), outputs and counters; on ``threads`` threads."""
+    order = np.argsort(-nsteps)
+    taken = np.zeros(1, dtype=np.int64)
+    for _ in prange(threads):
+        k = fetch_add(taken, 1)
+        while k < order.size:
+            i = order[k]
+            st, ft = integrate(method, U0[i], t0, dt[i], nsteps[i], save_every, save_from[i], P[i], balls,
+                               _windows_of(i, windows, n_win), options, out_t[i], out_U[i], counters[i])  # fmt: skip
+            status[i] = st
+            fail_time[i] = ft
+            k = fetch_add(taken, 1)
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def largest_lyapunov_batch(U0, t0, dt, n_transient, n_record, renorm_every, P, balls, windows, n_win, options, out,
-                           status, fail_time):  # fmt: skip
+def largest_lyapunov_batch(threads, U0, t0, dt, n_transient, n_record, renorm_every, P, balls, windows, n_win,
+                           options, out, status, fail_time):  # fmt: skip
     """:func:`bearingsim.kernels.drivers.largest_lyapunov` for every row; λ1 [1/s] into ``out``, the run
-    status and failure time [s] into ``status`` and ``fail_time``."""
-    for i in prange(U0.shape[0]):
-        lam, st, ft = largest_lyapunov(U0[i], t0, dt[i], n_transient[i], n_record[i], renorm_every[i], P[i], balls,
-                                      _windows_of(i, windows, n_win), options)  # fmt: skip
-        out[i] = lam
-        status[i] = st
-        fail_time[i] = ft
+    status and failure time [s] into ``status`` and ``fail_time``; on ``threads`` threads."""
+    order = np.argsort(-(n_transient + n_record))
+    taken = np.zeros(1, dtype=np.int64)
+    for _ in prange(threads):
+        k = fetch_add(taken, 1)
+        while k < order.size:
+            i = order[k]
+            lam, st, ft = largest_lyapunov(U0[i], t0, dt[i], n_transient[i], n_record[i], renorm_every[i], P[i],
+                                          balls, _windows_of(i, windows, n_win), options)  # fmt: skip
+            out[i] = lam
+            status[i] = st
+            fail_time[i] = ft
+            k = fetch_add(taken, 1)
 
 
 @njit(cache=True, nogil=True)

@@ -330,10 +330,9 @@ class ProblemBatch:
                                   fail_time)  # fmt: skip
             return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}
         out_t = np.empty((n, n_out))
-        batch.integrate_batch(METHOD_CODES[method], self.initial_state, 0.0, dt, nsteps, 1,
-                              np.asarray(save_from, dtype=np.int64),
-                              self.params, self.balls, self.windows, self.n_win, options.packed(), out_t, out_U,
-                              counters, status, fail_time)  # fmt: skip
+        batch.integrate_batch(numba.get_num_threads(), METHOD_CODES[method], self.initial_state, 0.0, dt, nsteps, 1,
+                              np.asarray(save_from, dtype=np.int64), self.params, self.balls, self.windows,
+                              self.n_win, options.packed(), out_t, out_U, counters, status, fail_time)  # fmt: skip
         return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}
 
     def integrate_lyapunov(self, dt, n_transient, n_record, renorm_every, n_out: int,
@@ -411,7 +410,7 @@ class ProblemBatch:
             self._lyapunov_lanes(dt, n_transient, n_record, renorm_every, options, lanes.empty_record(n),
                                  np.zeros((n, N_COUNTERS), np.int64), lam, status, fail_time)  # fmt: skip
             return lam, status, fail_time
-        batch.largest_lyapunov_batch(self.initial_state, 0.0, np.asarray(dt, dtype=float),
+        batch.largest_lyapunov_batch(numba.get_num_threads(), self.initial_state, 0.0, np.asarray(dt, dtype=float),
                                      np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64),
                                      np.asarray(renorm_every, dtype=np.int64), self.params, self.balls, self.windows,
                                      self.n_win, options.packed(), lam, status, fail_time)  # fmt: skip
