@@ -8,7 +8,7 @@ import pytest
 
 import bearingsim as bs
 from bearingsim.kernels import Options, Problem, ProblemBatch, lanes
-from bearingsim.kernels.worksharing import fetch_add
+from bearingsim.kernels.worksharing import fetch_add, thread_loops
 from bearingsim.speed_profile import SpeedProfile
 from bearingsim.structure import StructuralPath
 
@@ -141,6 +141,20 @@ def test_more_threads_than_lane_groups_change_nothing():
     for other in results[1:]:
         for a, b_ in zip(results[0], other):
             np.testing.assert_array_equal(a, b_)
+
+
+def test_a_callers_parallel_chunk_size_changes_nothing():
+    """kernels.worksharing.thread_loops: the counter loops get numba's default chunk size whatever the caller set."""
+    dt, nsteps = plans(duration=0.005)
+    b = ProblemBatch.from_scenarios(SCENARIOS)
+    ref = b.integrate("rk4", dt, nsteps, np.zeros_like(nsteps), int(nsteps.max()) + 1)
+    with numba.parallel_chunksize(8):
+        with thread_loops() as threads:
+            assert numba.get_parallel_chunksize() == 0 and threads == numba.get_num_threads()
+        assert numba.get_parallel_chunksize() == 8  # the caller's, restored
+        out = b.integrate("rk4", dt, nsteps, np.zeros_like(nsteps), int(nsteps.max()) + 1)
+    for i, n in enumerate(nsteps):
+        np.testing.assert_array_equal(out[0][i, : n + 1], ref[0][i, : n + 1])
 
 
 def test_structural_and_profiled_batches_keep_the_per_run_kernel():

@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 
 from .. import speed_profile
@@ -19,6 +18,7 @@ from .layout import (C_EVENTS, C_NEWTON, C_NFEV, C_STEPS, C_SUBSTEPS, METHOD_NEW
                      N_PARAMS, N_PARAMS_STRUCTURE, N_STATE, N_STATE_STRUCTURE, P_DAMP, P_FU, P_GAMMA, P_K, P_MASS,
                      P_OMEGA, P_OMEGA_C, P_PED_MASS, P_THETA0, P_WX, P_WY, STATE_SCALE, STATE_SCALE_STRUCTURE,
                      Status)  # fmt: skip
+from .worksharing import thread_loops
 
 METHOD_CODES = {"rk4": METHOD_RK4, "newmark": METHOD_NEWMARK}
 
@@ -324,15 +324,16 @@ class ProblemBatch:
         dt, nsteps = np.asarray(dt, dtype=float), np.asarray(nsteps, dtype=np.int64)
         if method == "rk4" and self.lane_ready:
             rec = (out_U, *lanes.empty_record(n)[1:])
-            lanes.integrate_lanes(lanes.lane_groups(nsteps), numba.get_num_threads(), self.initial_state, 0.0, dt,
-                                  nsteps, np.asarray(save_from, dtype=np.int64), self.params, self.balls,
-                                  self.windows, self.n_win, options.packed(), rec, counters, status,
-                                  fail_time)  # fmt: skip
+            with thread_loops() as threads:
+                lanes.integrate_lanes(lanes.lane_groups(nsteps), threads, self.initial_state, 0.0, dt, nsteps,
+                                      np.asarray(save_from, dtype=np.int64), self.params, self.balls, self.windows,
+                                      self.n_win, options.packed(), rec, counters, status, fail_time)  # fmt: skip
             return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}
         out_t = np.empty((n, n_out))
-        batch.integrate_batch(numba.get_num_threads(), METHOD_CODES[method], self.initial_state, 0.0, dt, nsteps, 1,
-                              np.asarray(save_from, dtype=np.int64), self.params, self.balls, self.windows,
-                              self.n_win, options.packed(), out_t, out_U, counters, status, fail_time)  # fmt: skip
+        with thread_loops() as threads:
+            batch.integrate_batch(threads, METHOD_CODES[method], self.initial_state, 0.0, dt, nsteps, 1,
+                                  np.asarray(save_from, dtype=np.int64), self.params, self.balls, self.windows,
+                                  self.n_win, options.packed(), out_t, out_U, counters, status, fail_time)  # fmt: skip
         return out_U, status, fail_time, {"steps": counters[:, C_STEPS].copy()}
 
     def integrate_lyapunov(self, dt, n_transient, n_record, renorm_every, n_out: int,
@@ -375,10 +376,11 @@ class ProblemBatch:
         if lyapunov:
             self._lyapunov_lanes(dt, n_transient, n_record, per_period, options, rec, counters, lam, status, fail_time)
         else:
-            lanes.integrate_lanes(lanes.lane_groups(n_transient + n_record), numba.get_num_threads(),
-                                  self.initial_state, 0.0, dt, n_transient + n_record, n_transient + 1, self.params,
-                                  self.balls, self.windows, self.n_win, options.packed(), rec, counters, status,
-                                  fail_time)  # fmt: skip
+            with thread_loops() as threads:
+                lanes.integrate_lanes(lanes.lane_groups(n_transient + n_record), threads, self.initial_state, 0.0,
+                                      dt, n_transient + n_record, n_transient + 1, self.params, self.balls,
+                                      self.windows, self.n_win, options.packed(), rec, counters, status,
+                                      fail_time)  # fmt: skip
         _, vy, sections, _, stats, final = rec
         return {"vy": vy, "sections": sections, "stats": stats, "final": final, "status": status,
                 "fail_time": fail_time, "steps": counters[:, C_STEPS].copy(), "lam": lam}  # fmt: skip
@@ -394,11 +396,12 @@ class ProblemBatch:
         """RK4 with one tangent vector in lanes, recording (``rec``, lanes.empty_record) the steps after the
         transient."""
         n_transient, n_record = np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64)
-        lanes.integrate_lyapunov_lanes(lanes.lane_groups(n_transient + n_record), numba.get_num_threads(),
-                                       self.initial_state, 0.0, np.asarray(dt, dtype=float), n_transient, n_record,
-                                       np.asarray(renorm_every, dtype=np.int64), n_transient + 1, self.params,
-                                       self.balls, self.windows, self.n_win, options.packed(), rec, counters, lam,
-                                       status, fail_time)  # fmt: skip
+        with thread_loops() as threads:
+            lanes.integrate_lyapunov_lanes(lanes.lane_groups(n_transient + n_record), threads, self.initial_state, 0.0,
+                                           np.asarray(dt, dtype=float), n_transient, n_record,
+                                           np.asarray(renorm_every, dtype=np.int64), n_transient + 1, self.params,
+                                           self.balls, self.windows, self.n_win, options.packed(), rec, counters,
+                                           lam, status, fail_time)  # fmt: skip
 
     def largest_lyapunov(self, dt, n_transient, n_record, renorm_every, options: Options = DEFAULT_OPTIONS):
         """λ1 [1/s] of every run from t = 0 (see drivers.largest_lyapunov), its Status code and failure time [s]."""
@@ -410,10 +413,12 @@ class ProblemBatch:
             self._lyapunov_lanes(dt, n_transient, n_record, renorm_every, options, lanes.empty_record(n),
                                  np.zeros((n, N_COUNTERS), np.int64), lam, status, fail_time)  # fmt: skip
             return lam, status, fail_time
-        batch.largest_lyapunov_batch(numba.get_num_threads(), self.initial_state, 0.0, np.asarray(dt, dtype=float),
-                                     np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64),
-                                     np.asarray(renorm_every, dtype=np.int64), self.params, self.balls, self.windows,
-                                     self.n_win, options.packed(), lam, status, fail_time)  # fmt: skip
+        with thread_loops() as threads:
+            batch.largest_lyapunov_batch(threads, self.initial_state, 0.0, np.asarray(dt, dtype=float),
+                                         np.asarray(n_transient, dtype=np.int64), np.asarray(n_record, dtype=np.int64),
+                                         np.asarray(renorm_every, dtype=np.int64), self.params, self.balls,
+                                         self.windows, self.n_win, options.packed(), lam, status,
+                                         fail_time)  # fmt: skip
         return lam, status, fail_time
 
 

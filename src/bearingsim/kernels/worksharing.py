@@ -13,6 +13,10 @@ writes only its own rows (``tests/test_lanes.py`` compares thread counts bit for
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+import numba
 from numba import njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic
@@ -44,4 +48,13 @@ def fetch_add(counter, value):
     return _atomic_add(counter, value)
 
 
-__all__ = ["fetch_add"]
+@contextmanager
+def thread_loops() -> Iterator[int]:
+    """The number of threads a kernel's ``prange(threads)`` of counter loops is to span (numba's thread count of
+    the calling thread), with numba's default chunk size meanwhile: a chunk size the caller set (numba's
+    ``parallel_chunksize``) could otherwise give every loop to one thread, which would then take all the work."""
+    with numba.parallel_chunksize(0):
+        yield numba.get_num_threads()
+
+
+__all__ = ["fetch_add", "thread_loops"]
