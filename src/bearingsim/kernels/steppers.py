@@ -23,10 +23,13 @@ def rotate(c, s, ch, sh):
 
 @njit(cache=True, inline="always")
 def half_step_rotations(h, prm):
-    """(cos, sin) of ω_c h/2 and of ω h/2: how far the balls and the unbalance turn in half a step h [s]."""
-    return math.cos(0.5 * prm.omega_c * h), math.sin(0.5 * prm.omega_c * h), math.cos(0.5 * prm.omega * h), math.sin(
-        0.5 * prm.omega * h
-    )
+    """(cos, sin) of ω_c h/2 and of ω h/2: how far the balls and the unbalance turn in half a step h [s]. Without
+    an unbalance the latter are (1, 0), not computed: :func:`step_angles` reads them only with one (a split step
+    takes two pieces, each with its own rotations, so this saves 4 of a split step's libm calls)."""
+    ch, sh = math.cos(0.5 * prm.omega_c * h), math.sin(0.5 * prm.omega_c * h)
+    if prm.fu != 0.0:
+        return ch, sh, math.cos(0.5 * prm.omega * h), math.sin(0.5 * prm.omega * h)
+    return ch, sh, 1.0, 0.0
 
 
 @njit(cache=True, inline="always")
