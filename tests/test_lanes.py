@@ -128,7 +128,7 @@ def test_more_threads_than_lane_groups_change_nothing():
     b = ProblemBatch.from_scenarios(SCENARIOS)
     groups = lanes.lane_groups(nsteps)
     results = []
-    for threads in (1, groups.shape[0], 3 * groups.shape[0]):
+    for threads in (1, 0, groups.shape[0], 3 * groups.shape[0]):  # 0: taken as 1
         rec = lanes.empty_record(len(SCENARIOS), 0, int(nsteps.max()), stats=True, final=True)
         counters = np.zeros((len(SCENARIOS), lanes.N_COUNTERS), dtype=np.int64)
         status, fail_time = np.zeros(len(SCENARIOS), dtype=np.int64), np.zeros(len(SCENARIOS))
@@ -140,6 +140,29 @@ def test_more_threads_than_lane_groups_change_nothing():
     assert np.all(results[0][3][:, lanes.C_STEPS] == nsteps)  # every run integrated, once
     for other in results[1:]:
         for a, b_ in zip(results[0], other):
+            np.testing.assert_array_equal(a, b_)
+
+
+def test_velocity_record_of_a_negative_save_from_is_that_of_one():
+    """A negative save_from saves from the first step on (drive()'s countdown), as save_from = 1 does; the
+    velocity record, written through the group's buffer, too."""
+    dt, nsteps = plans(duration=0.004)
+    b = ProblemBatch.from_scenarios(SCENARIOS)
+    records = []
+    for start in (1, -1, -7):
+        rec = lanes.empty_record(len(SCENARIOS), 0, int(nsteps.max()), stats=True, final=True)
+        rec[1][:] = 0.0
+        counters = np.zeros((len(SCENARIOS), lanes.N_COUNTERS), dtype=np.int64)
+        status, fail_time = np.zeros(len(SCENARIOS), dtype=np.int64), np.zeros(len(SCENARIOS))
+        lanes.integrate_lanes(lanes.lane_groups(nsteps), 2, b.initial_state, 0.0, dt, nsteps,
+                              np.full_like(nsteps, start), b.params, b.balls, b.windows, b.n_win, Options().packed(),
+                              rec, counters, status, fail_time)  # fmt: skip
+        records.append((rec[1], rec[4]))
+    U = b.integrate("rk4", dt, nsteps, np.ones_like(nsteps), int(nsteps.max()))[0]
+    for i, n in enumerate(nsteps):
+        np.testing.assert_array_equal(records[0][0][i, :n], U[i, :n, 3])  # ẏ of the states saved from step 1
+    for other in records[1:]:
+        for a, b_ in zip(records[0], other):
             np.testing.assert_array_equal(a, b_)
 
 

@@ -29,7 +29,7 @@ def integrate_batch(threads, method, U0, t0, dt, nsteps, save_every, save_from, 
     parameters P, windows (2-D, ``n_win`` used per row), outputs and counters; on ``threads`` threads."""
     order = np.argsort(-nsteps)
     taken = np.zeros(1, dtype=np.int64)
-    for _ in prange(threads):
+    for _ in prange(max(threads, 1)):
         k = fetch_add(taken, 1)
         while k < order.size:
             i = order[k]
@@ -47,7 +47,7 @@ def largest_lyapunov_batch(threads, U0, t0, dt, n_transient, n_record, renorm_ev
     status and failure time [s] into ``status`` and ``fail_time``; on ``threads`` threads."""
     order = np.argsort(-(n_transient + n_record))
     taken = np.zeros(1, dtype=np.int64)
-    for _ in prange(threads):
+    for _ in prange(max(threads, 1)):
         k = fetch_add(taken, 1)
         while k < order.size:
             i = order[k]

@@ -353,13 +353,20 @@ def _keep(rec, i, k, U):
         out_U[i, k, 0], out_U[i, k, 1], out_U[i, k, 2], out_U[i, k, 3] = U[0], U[1], U[2], U[3]
 
 
+@njit(cache=True, inline="always")
+def _save_start(save_from):
+    """s with saved state k ≥ 1 the state after step s − 1 + k: save_from, or 1 for a negative one (which
+    saves from the first step on, as drive() does)."""
+    return save_from if save_from >= 0 else 1
+
+
 @njit(cache=True)
 def _velocity_buffer(runs, save_from, nst, capacity):
     """The group's buffer of ẏ, a row a step, a column a lane: row n − vy0 holds every lane's ẏ after step n.
 
-    A run's saved state k ≥ 1 is the state after step save_from − 1 + k (its states are saved on consecutive
-    steps, from its first to its last or failing step), so its record's velocities are one column of
-    consecutive rows, copied out by :func:`_finish_record`. Storing a step's 16 velocities as one row is one
+    A run's saved state k ≥ 1 is the state after step s − 1 + k (s from :func:`_save_start`; its states are
+    saved on consecutive steps, from its first to its last or failing step), so its record's velocities are one
+    column of consecutive rows, copied out by :func:`_finish_record`. Storing a step's 16 velocities as one row is one
     vector store, where writing them into 16 runs' records was a scalar loop of scattered stores (12–13 % of
     a sweep's kernel time, measured). Rows cover the steps from the group's first saved state k = 1 to the
     last one that fits in a record of ``capacity``; (vy0, an empty buffer) without a velocity record."""
@@ -369,8 +376,8 @@ def _velocity_buffer(runs, save_from, nst, capacity):
         i = runs[r]
         if i < 0 or capacity == 0:
             continue
-        vy0 = min(vy0, save_from[i])
-        last = max(last, min(nst[r] - 1, save_from[i] - 2 + capacity))
+        vy0 = min(vy0, _save_start(save_from[i]))
+        last = max(last, min(nst[r] - 1, _save_start(save_from[i]) - 2 + capacity))
     return vy0, np.empty((max(last - vy0 + 1, 0), runs.size))
 
 
@@ -423,7 +430,7 @@ def _finish_record(rec, acc, runs, iout, w, vy0, vyb, save_from):
             continue
         n = iout[r]
         for k in range(1, min(n, out_vy.shape[1])):
-            out_vy[i, k] = vyb[save_from[i] - 1 + k - vy0, r]
+            out_vy[i, k] = vyb[_save_start(save_from[i]) - 1 + k - vy0, r]
         if stats.shape[0] > 0:
             if n == 0:
                 stats[i, :] = np.nan
@@ -555,7 +562,7 @@ def integrate_lanes(groups, threads, U0, t0, dt, nsteps, save_from, P, balls, wi
     ``rec`` (:func:`_record`)."""
     taken = np.zeros(1, dtype=np.int64)
     G = groups.shape[0]
-    for _ in prange(threads):  # a loop a thread, each taking the next group while one is left (.worksharing)
+    for _ in prange(max(threads, 1)):  # a loop a thread, each taking the next group while one is left (.worksharing)
         g = fetch_add(taken, 1)
         while g < G:
             run_group(groups[G - 1 - g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec,
@@ -573,7 +580,7 @@ def integrate_lyapunov_lanes(groups, threads, U0, t0, dt, n_transient, n_record,
     log_sum = np.zeros(U0.shape[0])
     taken = np.zeros(1, dtype=np.int64)
     G = groups.shape[0]
-    for _ in prange(threads):
+    for _ in prange(max(threads, 1)):
         g = fetch_add(taken, 1)
         while g < G:
             run_group(groups[G - 1 - g], U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, options, rec,

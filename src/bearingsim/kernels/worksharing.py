@@ -5,7 +5,9 @@ the OpenMP layer ``numba.parallel_chunksize`` does not change that: 8 iterations
 threads took 0.43 s with chunk size 0 or 1, and 0.30 s interleaved as 1,3,1,3,…, measured). A thread slowed by
 other work — a sweep's metrics and store run on a second Python thread beside the kernel, and a shared
 machine has other tenants — then keeps the others waiting at the end of every call. Here every thread loops
-over :func:`fetch_add` on one counter instead, so a thread that is held back simply takes fewer groups.
+over :func:`fetch_add` on one counter instead, so a thread that is held back simply takes fewer groups. (Under
+the OpenMP layer the chunk size changed nothing at all, measured; numba's other layers may group iterations by
+it, so :func:`thread_loops` sets the default around each kernel call.)
 
 Which thread integrates a group never changes a number: the lanes of a group are independent runs, and each
 writes only its own rows (``tests/test_lanes.py`` compares thread counts bit for bit).
@@ -26,7 +28,8 @@ from numba.extending import intrinsic
 def _atomic_add(typingctx, counter, value):
     """counter[0] += value as one atomic read-modify-write (sequentially consistent); returns the old value.
     ``counter``: a 1-d int64 array, ``value``: an integer."""
-    if not (isinstance(counter, types.Array) and counter.ndim == 1 and counter.dtype == types.int64):
+    if not (isinstance(counter, types.Array) and counter.ndim == 1 and counter.dtype == types.int64
+            and counter.mutable):
         return None
     if not isinstance(value, types.Integer):
         return None
@@ -44,15 +47,20 @@ def _atomic_add(typingctx, counter, value):
 
 @njit(cache=True, inline="always")
 def fetch_add(counter, value):
-    """Atomically add ``value`` to ``counter[0]`` (a 1-d int64 array) and return the value it had."""
+    """Atomically add ``value`` to ``counter[0]`` (a 1-d, writeable int64 array) and return the value it had.
+
+    numba's loop analysis does not know that this writes ``counter``: it may move a read of ``counter[0]`` placed
+    after a ``prange`` loop that calls this to before the loop. Read the counter only through this function
+    (the kernels never read it after their loops)."""
     return _atomic_add(counter, value)
 
 
 @contextmanager
 def thread_loops() -> Iterator[int]:
     """The number of threads a kernel's ``prange(threads)`` of counter loops is to span (numba's thread count of
-    the calling thread), with numba's default chunk size meanwhile: a chunk size the caller set (numba's
-    ``parallel_chunksize``) could otherwise give every loop to one thread, which would then take all the work."""
+    the calling thread), with numba's default chunk size meanwhile: under a threading layer that groups
+    iterations by a chunk size the caller set (numba's ``parallel_chunksize``), one thread could otherwise get
+    every loop and take all the work alone."""
     with numba.parallel_chunksize(0):
         yield numba.get_num_threads()
 
