@@ -10,6 +10,7 @@
   and the largest Lyapunov exponent;
 - :mod:`.lanes` — sweeps: runs side by side in vectorised lanes, each with its own events (RK4, 2-DOF);
 - :mod:`.batch` — many runs in parallel, one per thread (Newmark, the structural path, speed profiles);
+- :mod:`.worksharing` — the counter the threads of both take lane groups and runs from, longest first;
 - :mod:`.problem` — the boundary: Problem, ProblemBatch, Options.
 """
 

@@ -1,13 +1,13 @@
 """Work sharing for the lane kernels: each thread takes the next lane group from a shared counter.
 
-numba's ``prange`` hands each thread one fixed, contiguous block of the iterations (static scheduling; under
-the OpenMP layer ``numba.parallel_chunksize`` does not change that: 8 iterations of costs 1,1,1,1,3,3,3,3 on 2
-threads took 0.43 s with chunk size 0 or 1, and 0.30 s interleaved as 1,3,1,3,…, measured). A thread slowed by
-other work — a sweep's metrics and store run on a second Python thread beside the kernel, and a shared
-machine has other tenants — then keeps the others waiting at the end of every call. Here every thread loops
-over :func:`fetch_add` on one counter instead, so a thread that is held back simply takes fewer groups. (Under
-the OpenMP layer the chunk size changed nothing at all, measured; numba's other layers may group iterations by
-it, so :func:`thread_loops` sets the default around each kernel call.)
+numba's ``prange`` hands each thread one fixed, contiguous block of the iterations (static scheduling): 8
+iterations of costs 1,1,1,1,3,3,3,3 on 2 threads took 0.43 s, and 0.30 s interleaved as 1,3,1,3,… (measured).
+Under the OpenMP layer ``numba.parallel_chunksize`` changes nothing of that (chunk sizes 0, 1, 2, 8: the same
+threads ran the same iterations, measured); numba's other layers may group iterations by it, so
+:func:`thread_loops` sets the default around each kernel call. A thread slowed by other work — a sweep's
+metrics and store run on a second Python thread beside the kernel, and a shared machine has other tenants —
+then keeps the others waiting at the end of every call. Here every thread loops over :func:`fetch_add` on one
+counter instead, so a thread that is held back simply takes fewer groups.
 
 Which thread integrates a group never changes a number: the lanes of a group are independent runs, and each
 writes only its own rows (``tests/test_lanes.py`` compares thread counts bit for bit).
