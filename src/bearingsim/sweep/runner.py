@@ -184,10 +184,12 @@ def _run_local(spec: SweepSpec, pending, threads, finish) -> None:
 
 
 #: Lane groups (of :data:`bearingsim.kernels.lanes.LANES` runs) per thread in one kernel call of a local sweep.
-#: The second thread's metrics and store share a core with one kernel thread, which then ends after the other;
-#: with more groups a call the wait is a smaller part of it. A third of the full study on 2 cores, 64-run
-#: chunks two to a call against one, alternating in one process: median 10.25 → 10.11 s (6 of 8 pairs faster)
-#: and 10.75 → 10.24 s (5 of 6); four to a call was no better than two.
+#: The threads end a call at most a group apart (they take groups as they come, kernels.worksharing), and the
+#: second thread's metrics and store slow the kernel thread beside them; with more groups a call that end is a
+#: smaller part of it. A third of the full study on 2 cores, 64-run chunks two to a call against one,
+#: alternating in one process (before the work sharing): median 10.25 → 10.11 s (6 of 8 pairs faster) and
+#: 10.75 → 10.24 s (5 of 6); four to a call was no better than two, before the work sharing or after it (six
+#: pairs, pairwise 0.97–1.15).
 GROUPS_PER_THREAD = 4
 
 
