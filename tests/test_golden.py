@@ -41,7 +41,30 @@ REORDERED: dict[str, tuple[float, float, str]] = {
 }
 
 
+#: scipy's DOP853 is Python code whose stage sums are numpy dot products, computed by OpenBLAS kernels chosen
+#: for the CPU (FMA or not, and their summation order): its step-size control, so its steps, differ from one
+#: CPU to another with our right-hand side unchanged. Measured on an AMD EPYC (Zen 5) against the files (written
+#: on the earlier development machine): the states by up to 1.5e-7 of each column's largest value, the
+#: function evaluations by up to 3.6 %; the kernel's own methods there agree bit for bit. So a scipy run is held
+#: to 1e-5 of each column's largest value and 10 % in evaluations (its steps and segments are ours: exact).
+_SCIPY_STATE = 1e-5
+_SCIPY_NFEV = 0.10
+
+
+def _check_scipy(key: str, new: np.ndarray, old: np.ndarray) -> None:
+    assert new.shape == old.shape, f"simulate/{key}: shape {new.shape} != {old.shape}"
+    if key.endswith("_counts"):  # steps, substeps, nfev, Newton iterations
+        assert new[[0, 1, 3]].tolist() == old[[0, 1, 3]].tolist(), f"simulate/{key}: {new} != {old}"
+        assert abs(new[2] - old[2]) <= _SCIPY_NFEV * old[2], f"simulate/{key}: nfev {new[2]} against {old[2]}"
+        return
+    scale = np.max(np.abs(old), axis=0)
+    worst = np.max(np.abs(new - old), axis=0) / scale
+    assert np.all(worst <= _SCIPY_STATE), f"simulate/{key}: deviation / column scale {worst} > {_SCIPY_STATE}"
+
+
 def _check(name: str, key: str, new: np.ndarray, old: np.ndarray) -> None:
+    if name == "simulate" and "_scipy" in key:
+        return _check_scipy(key, new, old)
     tol = REORDERED.get(f"{name}/{key}") or REORDERED.get(f"{name}/*")
     if tol is None:
         assert new.shape == old.shape and np.array_equal(new, old, equal_nan=True), f"{name}/{key} changed"
