@@ -123,7 +123,7 @@ def derivative(U, c1, s1, cu, su, prm, cphi, sphi, depth):
     raise NotImplementedError("derivative is compiled code")
 
 
-@overload(derivative)
+@overload(derivative, inline="always")
 def _derivative(U, c1, s1, cu, su, prm, cphi, sphi, depth):
     if is_structure(prm):
         def structure(U, c1, s1, cu, su, prm, cphi, sphi, depth):

@@ -33,10 +33,13 @@ def half_step_rotations(h, prm):
 
 
 @njit(cache=True, inline="always")
-def _stage(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, dP):
-    if P is None:  # resolved at compile time: plain RK4 carries no tangent code
+def _stage(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, Ps, dP):
+    """dU/dt at a stage, and with a variational matrix ``P`` (None: none) dΦ/dt of the stage's Φ ``Ps`` into
+    ``dP``. ``P`` is the step's own argument, so ``P is None`` is resolved at compile time (plain RK4 carries no
+    tangent code); ``Ps``, assigned in the stage loop, would not be."""
+    if P is None:
         return derivative(U, c1, s1, cu, su, prm, cphi, sphi, depth)
-    return derivative_tangent(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, dP)
+    return derivative_tangent(U, c1, s1, cu, su, prm, cphi, sphi, depth, Ps, dP)
 
 
 @njit(cache=True, inline="always")
@@ -96,7 +99,13 @@ def step_angles(t, rot, prm):
 def rk4_stages(U, h, cage, shaft, prm, cphi, sphi, depth, P, work):
     """The RK4 step of :func:`rk4_step` given the angles at its start, middle and end: ``cage`` = (cos, sin)
     of θ_1 (eq. (4)) three times, ``shaft`` = those of the unbalance (a speed profile computes them from the
-    integrated speed, :func:`bearingsim.kernels.windows.profile_angles`)."""
+    integrated speed, :func:`bearingsim.kernels.windows.profile_angles`).
+
+    The four stages are one loop around one call of the right-hand side, which :mod:`.rhs` inlines: inlined
+    at four call sites it compiled 1.6× as long (measured), and as a call — eq. (2)'s ball loop with its
+    parameters and arrays passed on the stack four times a step — the step took 1.7× as long. The arithmetic
+    is that of the four stages written out: k_1 = F(t, U), k_2 = F(t + h/2, U + h/2 k_1), k_3 = F(t + h/2,
+    U + h/2 k_2), k_4 = F(t + h, U + h k_3), then U + h/6 (k_1 + 2 k_2 + 2 k_3 + k_4)."""
     c0, s0, cm, sm, ce, se = cage
     cu0, su0, cum, sum_, cue, sue = shaft
     if P is None:
@@ -104,13 +113,25 @@ def rk4_stages(U, h, cage, shaft, prm, cphi, sphi, depth, P, work):
     else:
         k1, k2, k3, k4, Pt = work
     hh = 0.5 * h
-    d1 = _stage(U, c0, s0, cu0, su0, prm, cphi, sphi, depth, P, k1)
-    _stage_matrix(Pt, P, hh, k1)
-    d2 = _stage(axpy(U, hh, d1), cm, sm, cum, sum_, prm, cphi, sphi, depth, Pt, k2)
-    _stage_matrix(Pt, P, hh, k2)
-    d3 = _stage(axpy(U, hh, d2), cm, sm, cum, sum_, prm, cphi, sphi, depth, Pt, k3)
-    _stage_matrix(Pt, P, h, k3)
-    d4 = _stage(axpy(U, h, d3), ce, se, cue, sue, prm, cphi, sphi, depth, Pt, k4)
+    d1 = d2 = d3 = d4 = U  # (placeholders of the stage derivatives' type)
+    Us, cs, ss, cus, sus, Ps, ks = U, c0, s0, cu0, su0, P, k1  # stage 1: the step's start, Φ itself
+    for stage in range(4):
+        d = _stage(Us, cs, ss, cus, sus, prm, cphi, sphi, depth, P, Ps, ks)
+        if stage == 0:
+            d1 = d
+            Us, cs, ss, cus, sus, ks = axpy(U, hh, d), cm, sm, cum, sum_, k2  # stage 2: the middle
+            _stage_matrix(Pt, P, hh, k1)
+            Ps = Pt
+        elif stage == 1:
+            d2 = d
+            Us, ks = axpy(U, hh, d), k3  # stage 3: the middle again
+            _stage_matrix(Pt, P, hh, k2)
+        elif stage == 2:
+            d3 = d
+            Us, cs, ss, cus, sus, ks = axpy(U, h, d), ce, se, cue, sue, k4  # stage 4: the end
+            _stage_matrix(Pt, P, h, k3)
+        else:
+            d4 = d
     h6 = h / 6.0
     _combine_matrix(P, h6, k1, k2, k3, k4)
     return rk4_combine(U, h6, d1, d2, d3, d4)
