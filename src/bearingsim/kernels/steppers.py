@@ -33,13 +33,10 @@ def half_step_rotations(h, prm):
 
 
 @njit(cache=True, inline="always")
-def _stage(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, Ps, dP):
-    """dU/dt at a stage, and with a variational matrix ``P`` (None: none) dΦ/dt of the stage's Φ ``Ps`` into
-    ``dP``. ``P`` is the step's own argument, so ``P is None`` is resolved at compile time (plain RK4 carries no
-    tangent code); ``Ps``, assigned in the stage loop, would not be."""
-    if P is None:
+def _stage(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, dP):
+    if P is None:  # resolved at compile time: plain RK4 carries no tangent code
         return derivative(U, c1, s1, cu, su, prm, cphi, sphi, depth)
-    return derivative_tangent(U, c1, s1, cu, su, prm, cphi, sphi, depth, Ps, dP)
+    return derivative_tangent(U, c1, s1, cu, su, prm, cphi, sphi, depth, P, dP)
 
 
 @njit(cache=True, inline="always")
@@ -99,41 +96,51 @@ def step_angles(t, rot, prm):
 def rk4_stages(U, h, cage, shaft, prm, cphi, sphi, depth, P, work):
     """The RK4 step of :func:`rk4_step` given the angles at its start, middle and end: ``cage`` = (cos, sin)
     of θ_1 (eq. (4)) three times, ``shaft`` = those of the unbalance (a speed profile computes them from the
-    integrated speed, :func:`bearingsim.kernels.windows.profile_angles`).
-
-    The four stages are one loop around one call of the right-hand side, which :mod:`.rhs` inlines: inlined
-    at four call sites it compiled 1.6× as long (measured), and as a call — eq. (2)'s ball loop with its
-    parameters and arrays passed on the stack four times a step — the step took 1.7× as long. The arithmetic
-    is that of the four stages written out: k_1 = F(t, U), k_2 = F(t + h/2, U + h/2 k_1), k_3 = F(t + h/2,
-    U + h/2 k_2), k_4 = F(t + h, U + h k_3), then U + h/6 (k_1 + 2 k_2 + 2 k_3 + k_4)."""
+    integrated speed, :func:`bearingsim.kernels.windows.profile_angles`): k_1 = F(t, U), k_2 = F(t + h/2,
+    U + h/2 k_1), k_3 = F(t + h/2, U + h/2 k_2), k_4 = F(t + h, U + h k_3), then U + h/6 (k_1 + 2 k_2 + 2 k_3
+    + k_4)."""
     c0, s0, cm, sm, ce, se = cage
     cu0, su0, cum, sum_, cue, sue = shaft
-    if P is None:
-        k1 = k2 = k3 = k4 = Pt = None
-    else:
-        k1, k2, k3, k4, Pt = work
     hh = 0.5 * h
-    d1 = d2 = d3 = d4 = U  # (placeholders of the stage derivatives' type)
-    Us, cs, ss, cus, sus, Ps, ks = U, c0, s0, cu0, su0, P, k1  # stage 1: the step's start, Φ itself
+    h6 = h / 6.0
+    if P is None:  # resolved at compile time, as in _stage
+        return _rk4_plain(U, h, hh, h6, cage, shaft, prm, cphi, sphi, depth)
+    k1, k2, k3, k4, Pt = work
+    d1 = _stage(U, c0, s0, cu0, su0, prm, cphi, sphi, depth, P, k1)
+    _stage_matrix(Pt, P, hh, k1)
+    d2 = _stage(axpy(U, hh, d1), cm, sm, cum, sum_, prm, cphi, sphi, depth, Pt, k2)
+    _stage_matrix(Pt, P, hh, k2)
+    d3 = _stage(axpy(U, hh, d2), cm, sm, cum, sum_, prm, cphi, sphi, depth, Pt, k3)
+    _stage_matrix(Pt, P, h, k3)
+    d4 = _stage(axpy(U, h, d3), ce, se, cue, sue, prm, cphi, sphi, depth, Pt, k4)
+    _combine_matrix(P, h6, k1, k2, k3, k4)
+    return rk4_combine(U, h6, d1, d2, d3, d4)
+
+
+@njit(cache=True, inline="always")
+def _rk4_plain(U, h, hh, h6, cage, shaft, prm, cphi, sphi, depth):
+    """:func:`rk4_stages` without a variational matrix, its four stages one loop around one call of the
+    right-hand side (the same arithmetic in the same order). :mod:`.rhs` inlines that call: as a call — eq.
+    (2)'s ball loop, its parameters and arrays passed on the stack four times a step — a step took 1.7× as
+    long; inlined at four call sites, the simulate path compiled 1.6× as long (measured). The variational
+    step keeps its four call sites: as a loop over the stage buffers it ran 2.7× slower (measured)."""
+    c0, s0, cm, sm, ce, se = cage
+    cu0, su0, cum, sum_, cue, sue = shaft
+    d1 = d2 = d3 = d4 = U  # placeholders of the stage derivatives' type
+    Us, cs, ss, cus, sus = U, c0, s0, cu0, su0  # stage 1: the step's start
     for stage in range(4):
-        d = _stage(Us, cs, ss, cus, sus, prm, cphi, sphi, depth, P, Ps, ks)
+        d = derivative(Us, cs, ss, cus, sus, prm, cphi, sphi, depth)
         if stage == 0:
             d1 = d
-            Us, cs, ss, cus, sus, ks = axpy(U, hh, d), cm, sm, cum, sum_, k2  # stage 2: the middle
-            _stage_matrix(Pt, P, hh, k1)
-            Ps = Pt
+            Us, cs, ss, cus, sus = axpy(U, hh, d), cm, sm, cum, sum_  # stage 2: the middle
         elif stage == 1:
             d2 = d
-            Us, ks = axpy(U, hh, d), k3  # stage 3: the middle again
-            _stage_matrix(Pt, P, hh, k2)
+            Us = axpy(U, hh, d)  # stage 3: the middle again
         elif stage == 2:
             d3 = d
-            Us, cs, ss, cus, sus, ks = axpy(U, h, d), ce, se, cue, sue, k4  # stage 4: the end
-            _stage_matrix(Pt, P, h, k3)
+            Us, cs, ss, cus, sus = axpy(U, h, d), ce, se, cue, sue  # stage 4: the end
         else:
             d4 = d
-    h6 = h / 6.0
-    _combine_matrix(P, h6, k1, k2, k3, k4)
     return rk4_combine(U, h6, d1, d2, d3, d4)
 
 
