@@ -84,3 +84,37 @@ def test_stiffness_given_directly_and_material():
     assert soft == pytest.approx(bs.Scenario().contact_stiffness * 2.0 / 2.08)
     with pytest.raises(ValueError, match="poisson_ratio"):
         bs.Material(poisson_ratio=0.6)
+
+
+@pytest.mark.parametrize("n_balls", [3, 9, 64, 65, 70])
+def test_kernel_contact_force_is_the_ordered_sum_over_loaded_balls(n_balls):
+    # kernels.contact.contact_force marks the loaded balls in a bit mask, then adds their terms in ball order
+    # (up to MASK_BALLS = 64 balls; more take one pass): both must equal eq. (2) summed ball by ball in Python,
+    # bit for bit (IEEE: each product and sum rounded once, no fused multiply-add).
+    from bearingsim.kernels.contact import MASK_BALLS, contact_force_series
+
+    rng = np.random.default_rng(n_balls)
+    phi = 2 * np.pi * np.arange(n_balls) / n_balls
+    cphi, sphi = np.cos(phi), np.sin(phi)
+    n = 400
+    x, y = rng.normal(0, 8e-6, n), rng.normal(5e-6, 8e-6, n)
+    a = rng.uniform(0, 2 * np.pi, n)
+    c1, s1 = np.cos(a), np.sin(a)
+    depth = np.where(rng.random((n, n_balls)) < 0.1, rng.uniform(0, 3e-6, (n, n_balls)), 0.0)
+    K, gamma = 8.3e9, 2e-6
+    fx, fy = contact_force_series(x, y, c1, s1, cphi, sphi, K, gamma, depth)
+    loaded = 0
+    for i in range(n):
+        rx = ry = 0.0
+        for j in range(n_balls):
+            c = c1[i] * cphi[j] - s1[i] * sphi[j]
+            s = s1[i] * cphi[j] + c1[i] * sphi[j]
+            d = x[i] * c + y[i] * s - gamma - depth[i, j]
+            if d > 0.0:
+                q = K * d * math.sqrt(d)
+                rx += q * c
+                ry += q * s
+                loaded += 1
+        assert (fx[i], fy[i]) == (rx, ry), (i, fx[i], rx, fy[i], ry)
+    assert 0.1 * n * n_balls < loaded < 0.7 * n * n_balls  # both loaded and unloaded balls, in every case
+    assert (n_balls <= MASK_BALLS) == (n_balls < 65)
