@@ -43,11 +43,14 @@ REORDERED: dict[str, tuple[float, float, str]] = {
 
 #: scipy's DOP853 is Python code whose stage sums are numpy dot products, computed by OpenBLAS kernels chosen
 #: for the CPU (FMA or not, and their summation order): its step-size control, so its steps, differ from one
-#: CPU to another with our right-hand side unchanged. Measured on an AMD EPYC (Zen 5) against the files (written
-#: on the earlier development machine): the states by up to 1.5e-7 of each column's largest value, the
-#: function evaluations by up to 3.6 %; the kernel's own methods there agree bit for bit. So a scipy run is held
-#: to 1e-5 of each column's largest value and 10 % in evaluations (its steps and segments are ours: exact).
-_SCIPY_STATE = 1e-5
+#: CPU to another with our right-hand side unchanged. Measured on an AMD EPYC (Zen 5), where OpenBLAS picks its
+#: Haswell kernels: the states by up to 1.5e-7 of each column's largest value, the function evaluations by up
+#: to 3.6 %; the kernel's own methods there agree bit for bit. The files were written with OpenBLAS's SkylakeX
+#: kernels: ``OPENBLAS_CORETYPE=SkylakeX`` reproduces them bit for bit on an AVX-512 machine (checked). So a
+#: scipy run is held to 1e-6 of each column's largest value (6.6× the Haswell spread; a contact stiffness
+#: changed by 1e-5 moves the states by 1.7e-5, the fixed-step rk4 run lies 5e-6 from DOP853's) and 10 % in
+#: evaluations (its steps and segments are ours: exact).
+_SCIPY_STATE = 1e-6
 _SCIPY_NFEV = 0.10
 
 

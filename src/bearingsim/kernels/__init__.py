@@ -18,7 +18,7 @@ import warnings as _warnings
 
 from numba.core.errors import NumbaIRAssumptionWarning as _IRWarning
 
-# numba's pedantic SSA check misfires on the variational right-hand side that rhs.py inlines through
+# numba's pedantic SSA check misfires on the right-hand sides (plain and variational) that rhs.py inlines through
 # @overload(inline="always") on Python 3.11 (numba/numba#9489, open: a conditional inside an inlined overload;
 # the compiled code is correct — the golden and lane tests compare it bit for bit). Silence only the warnings
 # that name it (".*": numba may colour the message).
