@@ -88,9 +88,10 @@ def contact_force(x, y, c1, s1, cphi, sphi, K, gamma, depth):
 
     Up to :data:`MASK_BALLS` balls it takes two passes: the first only tests each ball's contact and marks the
     loaded ones in a bit mask; the second adds the marked balls' terms in ball order, their angle and
-    compression computed again by the same arithmetic (the same bits). A single run is 1.13–1.24× as fast as with one pass that tests and
-    adds ball by ball (measured at 600, 1750 and 3300 rev/min, normal, outer and inner race; bit-identical).
-    Not :func:`contact_force_tangent`: the variational flow was no faster that way (0.97–0.99, measured)."""
+    compression computed again by the same arithmetic (the same bits). A single run is 1.13–1.24× as fast as
+    with one pass that tests and adds ball by ball (measured at 600, 1750 and 3300 rev/min, normal, outer and
+    inner race; bit-identical). Not :func:`contact_force_tangent`: the variational flow was no faster that way
+    (0.97–0.99, measured)."""
     fx = 0.0
     fy = 0.0
     if cphi.size <= MASK_BALLS:
