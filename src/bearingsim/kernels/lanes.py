@@ -6,8 +6,9 @@ A group's state is held as structure-of-arrays (row = variable, column = lane) a
 runs outside the lane loop, so the inner loop — ball angle, compression, Hertz load of every lane — is one
 vector instruction stream. Each lane keeps its own step dt, parameters, defect windows and event times: a
 step is taken by all lanes at once, and where a window of eq. (7) opens or closes inside a lane's step, that
-lane's step is split at the edge exactly as :func:`.drivers.drive` splits it, the other lanes being masked for
-the extra sub-step. The tangent vector of a Lyapunov sweep rides along in the same way (one column).
+lane takes the step again alone from its start, split at the edge by the single-run stepper exactly as
+:func:`.drivers.drive` splits it (:func:`_edge_lane`), its column of the vector pass discarded. The tangent
+vector of a Lyapunov sweep rides along in the same way (one column).
 
 **Identical to a single run.** Each lane does the arithmetic of the single-run driver in the same order:
 the same equation functions (:func:`.contact.ball_force` summed in ball order, :func:`.rhs.acceleration`,
@@ -26,7 +27,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, types
+from numba.extending import overload
 
 from .contact import ball_force, ball_force_tangent
 from .drivers import TINY_STEP
@@ -34,7 +36,7 @@ from .layout import (C_EVENTS, C_NFEV, C_STEPS, C_SUBSTEPS, N_COUNTERS, N_PARAMS
                      P_MASS, P_OMEGA, P_OMEGA_C, P_THETA0, P_WX, P_WY, STATUS_OK, Params, axpy, rk4_combine,
                      state_status)  # fmt: skip
 from .rhs import acceleration, rotor_tangent_column
-from .steppers import half_step_rotations, step_angles
+from .steppers import half_step_rotations, rk4_step, step_angles, work_arrays
 from .windows import fire_events, open_windows, time_at_phase, update_depth
 from .worksharing import fetch_add
 
@@ -48,7 +50,7 @@ _S2, _S3, _S4 = 4, 8, 12  # the stage states 2–4 (4 rows each)
 _A1, _A2, _A3, _A4 = 16, 18, 20, 22  # the stage accelerations (ẍ, ÿ)
 _FX, _FY, _KXX, _KXY, _KYY = 24, 25, 26, 27, 28  # contact force and tangent stiffness of a stage
 _ANG = 29  # cage angles c0, s0, cm, sm, ce, se, then the unbalance's cu0, su0, cum, sum, cue, sue (12 rows)
-_H, _TC, _TB, _NEXT = 41, 45, 46, 47  # sub-step h, hh, h6, tiny (4 rows); current time; step end; next edge
+_H, _TC, _TB, _NEXT = 41, 45, 46, 47  # step h, h/2, h/6 (row 44 unused); step start; step end; next edge
 _P, _PT = 48, 52  # tangent Φ (4 rows) and its stage value Φ_t (4 rows)
 _K1 = 56  # tangent stage derivatives k1 … k4 (16 rows)
 _ROWS = 72
@@ -189,9 +191,9 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
     compile time) also one tangent vector (from 0.5 in every component) renormalised after step n_transient
     and every renorm_every steps, the logs of the norms after the transient summed into log_sum[run].
 
-    A step in which no running lane meets a defect edge is taken by all lanes at once, every loop over the
-    lanes free of branches (the common case); otherwise each lane takes the pieces :func:`.drivers.drive`
-    would, the lanes without a piece left being masked. An empty, finished or failed lane is computed along
+    Every step is taken by all lanes at once, every loop over the lanes free of branches; a lane that meets a
+    defect edge in the step (or would take no piece of it) then takes the step again alone, the pieces
+    :func:`.drivers.drive` would take (:func:`_edge_lane`). An empty, finished or failed lane is computed along
     (its numbers are never read), so the vector loops have one fixed length."""
     cphi, sphi = balls
     win_ball, win_rate, win_phase, win_half, win_depth, glob, offsets, profile = windows
@@ -211,11 +213,11 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
     dtl = np.empty(LANES)
     tiny = np.empty(LANES)
     active = np.zeros(LANES, dtype=np.bool_)
-    pending = np.zeros(LANES, dtype=np.bool_)
-    go = np.zeros(LANES, dtype=np.bool_)
     records = np.zeros(LANES, dtype=np.bool_)
     split = np.zeros(LANES, dtype=np.bool_)
-    whole = np.zeros(LANES, dtype=np.bool_)
+    start = np.zeros((8, LANES))
+    Phi = _lane_matrix(lyap)
+    work = work_arrays(Phi)
     cnt = np.zeros((N_COUNTERS, LANES), dtype=np.int64)
     first_save = np.zeros(LANES, dtype=np.int64)
     iout = np.zeros(LANES, dtype=np.int64)
@@ -277,22 +279,27 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
             w[_H, r] = h
             w[_H + 1, r] = 0.5 * h
             w[_H + 2, r] = h / 6.0
-            # drive() would split this step (or take no piece of it).
-            odd = (w[_NEXT, r] <= tb) | (not (h > tiny[r]))
-            edge |= odd & active[r]
-        if not edge:
+            # drive() would split this step (or take no piece of it): the lane takes it alone, below.
+            split[r] = ((w[_NEXT, r] <= tb) | (not (h > tiny[r]))) & active[r]
+            edge |= split[r]
+        if edge:  # the start of the lanes that take their step alone
             for r in range(w.shape[1]):
-                _angles(w, r, w[_TC, r], (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r]), _lane_params(lp, r))
-            _rk4_lanes(w, lp, cphi, sphi, depth, lyap)
+                for k in range(8):
+                    start[k, r] = w[_X + k, r] if k < 4 else w[_P + k - 4, r]
+        for r in range(w.shape[1]):
+            _angles(w, r, w[_TC, r], (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r]), _lane_params(lp, r))
+        _rk4_lanes(w, lp, cphi, sphi, depth, lyap)
+        for r in range(w.shape[1]):
+            _combine(w, r, lyap)
+        for r in range(w.shape[1]):
+            a = np.int64(active[r] & (not split[r]))
+            cnt[C_NFEV, r] += 4 * a
+            cnt[C_SUBSTEPS, r] += a
+        if edge:
             for r in range(w.shape[1]):
-                _combine(w, r, lyap)
-            for r in range(w.shape[1]):
-                a = np.int64(active[r])
-                cnt[C_NFEV, r] += 4 * a
-                cnt[C_SUBSTEPS, r] += a
-        else:
-            _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, whole, tiny, rot_dt,
-                        cnt, is_open, next_ev, next_tau, windows, n_win)  # fmt: skip
+                if split[r]:
+                    _edge_lane(w, r, runs[r], start, lp, cphi, sphi, depth, depth_r, Phi, work, tiny[r], rot_dt, cnt,
+                               is_open, next_ev, next_tau, windows, n_win)  # fmt: skip
         # After the step, as drive(): count it, check the state, record it, renormalise Φ. The common case —
         # every running lane fine and recording (or not yet), none starting its record, taking a section,
         # renormalising or ending — is one vector loop and the record's stores.
@@ -482,66 +489,63 @@ def _final(rec, i, U):
         final[i, 0], final[i, 1], final[i, 2], final[i, 3] = U[0], U[1], U[2], U[3]
 
 
+def _lane_matrix(lyap):
+    """The single-run stepper's Φ (4 × 1) for a lane's tangent, or None without one (compiled code only)."""
+    raise NotImplementedError
+
+
+@overload(_lane_matrix)
+def _lane_matrix_overload(lyap):
+    if isinstance(lyap, types.NoneType):  # chosen by type at compile time, so the plain kernel carries no Φ
+        return lambda lyap: None
+    return lambda lyap: np.empty((4, 1))
+
+
 @njit(cache=True)
-def _split_step(w, lp, cphi, sphi, depth, depth_r, lyap, runs, active, pending, go, split, whole, tiny, rot_dt, cnt,
-                is_open, next_ev, next_tau, windows, n_win):  # fmt: skip
-    """A step in which some lane meets a defect edge: every running lane takes the pieces drivers.drive takes
-    (to its next edge, the edge's events, on to the step's end), all lanes together, each piece masked to the
-    lanes that still have one."""
+def _edge_lane(w, r, i, start, lp, cphi, sphi, depth, depth_r, P, work, tiny, rot_dt, cnt, is_open, next_ev,
+               next_tau, windows, n_win):  # fmt: skip
+    """Lane r (run i) takes the step in which it meets a defect edge alone, from its state (and Φ) at the step's
+    start (``start``), by the single-run stepper: the pieces :func:`.drivers.drive` takes — to the next edge,
+    the edge's events, on to the step's end — each one :func:`.steppers.rk4_step`, as a single run takes it.
+    The state and Φ go back into the lane's rows, its events, depths and counters are updated.
+
+    The other lanes take their step in the vector pass; the lane's own column of that pass is overwritten here.
+    Before, every lane took every piece of such a step, masked: a second vector pass (or more) for each step in
+    which any of the 16 lanes met an edge (1 step in 10 with a ball defect)."""
     win_ball, win_rate, win_phase, win_half, win_depth, glob, offsets, profile = windows
-    for r in range(w.shape[1]):
-        pending[r] = active[r]
-        whole[r] = True
+    prm = _lane_params(lp, r)
+    nw = n_win[i]
+    U = (start[0, r], start[1, r], start[2, r], start[3, r])
+    if P is not None:  # resolved at compile time
+        for k in range(4):
+            P[k, 0] = start[4 + k, r]
+    tcur, tb = w[_TC, r], w[_TB, r]
+    whole = True
     while True:
-        anyone = False
-        for r in range(w.shape[1]):
-            go[r] = False
-            split[r] = False
-            if not pending[r]:
-                continue
-            split[r] = w[_NEXT, r] <= w[_TB, r]
-            tend = w[_NEXT, r] if split[r] else w[_TB, r]
-            h = tend - w[_TC, r]
-            w[_H + 3, r] = tend
-            if h > tiny[r]:
-                go[r] = True
-                anyone = True
-                prm = _lane_params(lp, r)
-                if whole[r] and not split[r]:
-                    rot = (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r])
-                else:
-                    rot = half_step_rotations(h, prm)
-                _angles(w, r, w[_TC, r], rot, prm)
-                w[_H, r] = h
-                w[_H + 1, r] = 0.5 * h
-                w[_H + 2, r] = h / 6.0
-        if anyone:
-            _rk4_lanes(w, lp, cphi, sphi, depth, lyap)
-        again = False
-        for r in range(w.shape[1]):
-            if not pending[r]:
-                continue
-            i = runs[r]
-            if go[r]:
-                _combine(w, r, lyap)
-                cnt[C_NFEV, r] += 4
-                cnt[C_SUBSTEPS, r] += 1
-                w[_TC, r] = w[_H + 3, r]
-                whole[r] = False
-            if not split[r]:
-                pending[r] = False
-                continue
-            again = True
-            nw = n_win[i]
-            nt, fired = fire_events(next_tau[r], is_open[r, :nw], next_ev[r, :nw], win_rate[i, :nw],
-                                    win_phase[i, :nw], win_half[i, :nw], offsets[i, :nw])  # fmt: skip
-            next_tau[r] = nt
-            w[_NEXT, r] = time_at_phase(nt, profile[i])
-            cnt[C_EVENTS, r] += fired
-            update_depth(depth_r[r], is_open[r, :nw], win_ball[i, :nw], win_depth[i, :nw], glob[i])
-            depth[:, r] = depth_r[r]
-        if not again:
-            return
+        split = w[_NEXT, r] <= tb
+        tend = w[_NEXT, r] if split else tb
+        h = tend - tcur
+        if h > tiny:
+            rot = (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r]) if whole and not split else \
+                half_step_rotations(h, prm)
+            U = rk4_step(U, tcur, h, rot, prm, cphi, sphi, depth_r[r], P, work)
+            cnt[C_NFEV, r] += 4
+            cnt[C_SUBSTEPS, r] += 1
+            tcur = tend
+            whole = False
+        if not split:
+            break
+        nt, fired = fire_events(next_tau[r], is_open[r, :nw], next_ev[r, :nw], win_rate[i, :nw], win_phase[i, :nw],
+                                win_half[i, :nw], offsets[i, :nw])  # fmt: skip
+        next_tau[r] = nt
+        w[_NEXT, r] = time_at_phase(nt, profile[i])
+        cnt[C_EVENTS, r] += fired
+        update_depth(depth_r[r], is_open[r, :nw], win_ball[i, :nw], win_depth[i, :nw], glob[i])
+        depth[:, r] = depth_r[r]
+    _put(w, _X, r, U)
+    if P is not None:
+        for k in range(4):
+            w[_P + k, r] = P[k, 0]
 
 
 def lane_groups(nsteps) -> np.ndarray:
