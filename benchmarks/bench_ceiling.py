@@ -2,7 +2,8 @@
 defect) in the tightest compiled form we can write: structure-of-arrays across runs (lanes of LANES runs, the
 ball loop outside and the lane loop inside, so the compiler vectorises the lane loop), the contact's branch of
 eq. (3) written as max(δ, 0), no events, no step splitting, no output, no status checks; classical RK4 with
-cos/sin of the cage angle once per step and rotations for the stages, exactly as the production stepper.
+cos/sin of the cage angle once per step and rotations for the stages, exactly as the production stepper,
+over the cage angles of the measured work (:data:`T_START`).
 Parallel over blocks of lanes on all cores.
 
 What it measures is the hardware's limit for this arithmetic (IEEE order, no fastmath): the production sweep
@@ -25,6 +26,15 @@ from numba import njit, prange
 #: Runs per lane block (contiguous, so the lane loop is one or two AVX vectors wide).
 LANES = 16
 N_BALLS = 9
+
+#: Where the ceiling's steps start [s]: in the middle of the paper's runs (0.5 s transient + 0.5 s recorded), so its
+#: cage angles θ_1 = ω_c t + θ_0 are the size of the measured work's. libm's sine and cosine take a shorter path
+#: below about 2.4 rad (glibc; a loop of pairs over the angles of t in [0, 0.04] s took 15 % less time than over
+#: [0.5, 0.54] s, measured): a ceiling run of 4000 steps from t = 0 spends much of its time there, where a sweep's
+#: runs of 1 s spend 1–12 % of theirs (5000–500 rev/min), so a ceiling from t = 0 was 5 % faster than the
+#: arithmetic it stands for (median of 40 alternating pairs). A benchmark whose work spans other times passes
+#: the middle of its own span.
+T_START = 0.5
 
 
 @njit(cache=True, inline="always")
@@ -49,9 +59,9 @@ def _stage(x, y, vx, vy, c1, s1, cphi, sphi, K, gamma, im, cd, wy, ax, ay, fx, f
 
 
 @njit(cache=True, parallel=True)
-def ceiling_kernel(U, omega_c, theta0, K, gamma, mass, damping, wy, cphi, sphi, dt, nsteps):
+def ceiling_kernel(U, omega_c, theta0, K, gamma, mass, damping, wy, cphi, sphi, dt, nsteps, t_start):
     """RK4 of eq. (17) for every run (columns of U, 4 × R, R a multiple of LANES) over ``nsteps`` steps of dt
-    [s], in place."""
+    [s] from time t_start [s], in place."""
     R = U.shape[1]
     for b in prange(R // LANES):
         sl = slice(b * LANES, (b + 1) * LANES)
@@ -65,7 +75,7 @@ def ceiling_kernel(U, omega_c, theta0, K, gamma, mass, damping, wy, cphi, sphi, 
         a1x, a1y, a2x, a2y, a3x, a3y, a4x, a4y = buf[12], buf[13], buf[14], buf[15], buf[16], buf[17], buf[18], buf[19]
         hh, h6 = 0.5 * dt, dt / 6.0
         for n in range(nsteps):
-            t = n * dt
+            t = t_start + n * dt
             for r in range(LANES):
                 a = wc[r] * t + th[r]
                 c0[r], s0[r] = math.cos(a), math.sin(a)
@@ -116,30 +126,31 @@ def problem_arrays(n_runs: int):
     return U, tuple(np.ascontiguousarray(P[:, c]) for c in cols), (cphi, sphi)
 
 
-def measure(n_runs: int = 256, nsteps: int = 2000, repeats: int = 3, dt: float = 1e-5) -> dict:
-    """Steps/s of the ceiling kernel on all cores: median, min, max over ``repeats`` timed runs."""
+def measure(n_runs: int = 256, nsteps: int = 2000, repeats: int = 3, dt: float = 1e-5, t_start: float = T_START) -> dict:
+    """Steps/s of the ceiling kernel on all cores from t_start [s] (:data:`T_START`): median, min, max over
+    ``repeats`` timed runs."""
     n_runs = max(LANES, n_runs // LANES * LANES)
     U, cols, balls = problem_arrays(n_runs)
-    ceiling_kernel(U.copy(), *cols, *balls, dt, 10)  # compile / load cache
+    ceiling_kernel(U.copy(), *cols, *balls, dt, 10, t_start)  # compile / load cache
     rates = []
     for _ in range(repeats):
         W = U.copy()
         t0 = time.perf_counter()
-        ceiling_kernel(W, *cols, *balls, dt, nsteps)
+        ceiling_kernel(W, *cols, *balls, dt, nsteps, t_start)
         rates.append(n_runs * nsteps / (time.perf_counter() - t0))
         if not np.all(np.isfinite(W)):
             raise RuntimeError("the ceiling kernel produced non-finite states")
     return {"ceiling_steps_per_s": float(np.median(rates)), "ceiling_min": float(min(rates)),
-            "ceiling_max": float(max(rates)), "ceiling_repeats": repeats}  # fmt: skip
+            "ceiling_max": float(max(rates)), "ceiling_repeats": repeats, "ceiling_t_start_s": t_start}  # fmt: skip
 
 
-def interleaved(timed, repeats: int = 3, n_runs: int = 256, nsteps: int = 4000) -> dict:
+def interleaved(timed, repeats: int = 3, n_runs: int = 256, nsteps: int = 4000, t_start: float = T_START) -> dict:
     """Run ``timed()`` (returns (wall [s], steps)) and the ceiling alternately ``repeats`` times in this
     process: medians and ranges of both and the fraction of the ceiling, with the load beside them (on a
-    shared machine only the ratio of neighbouring measurements means much)."""
+    shared machine only the ratio of neighbouring measurements means much); the ceiling from t_start [s]."""
     walls, rates, ceilings, loads = [], [], [], []
     for _ in range(repeats):
-        ceilings.append(measure(n_runs, nsteps, 1)["ceiling_steps_per_s"])
+        ceilings.append(measure(n_runs, nsteps, 1, t_start=t_start)["ceiling_steps_per_s"])
         wall, steps = timed()
         walls.append(wall)
         rates.append(steps / wall)
@@ -150,7 +161,7 @@ def interleaved(timed, repeats: int = 3, n_runs: int = 256, nsteps: int = 4000) 
             "ceiling_steps_per_s": float(np.median(ceilings)), "ceiling_range": [min(ceilings), max(ceilings)],
             "fraction_of_ceiling": float(np.median(fractions)),
             "fraction_range": [float(fractions.min()), float(fractions.max())], "repeats": repeats,
-            "load_1min": [float(v) for v in loads]}  # fmt: skip
+            "load_1min": [float(v) for v in loads], "ceiling_t_start_s": t_start}  # fmt: skip
 
 
 def load() -> float:

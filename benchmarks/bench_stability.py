@@ -37,7 +37,7 @@ def main() -> dict:
     # Step equivalents of one shooting: the plain transient plus one variational period per Newton iteration
     # (each carries the 4 × 4 Φ, so a step costs more than a plain one: the fraction is a lower bound).
     steps = round(0.3 / 1e-5) + orbit.iterations * orbit.n * orbit.steps_per_period
-    timing = interleaved(lambda: _timed(lambda: shoot(s), steps), 5, nsteps=500)
+    timing = interleaved(lambda: _timed(lambda: shoot(s), steps), 5, nsteps=500, t_start=0.15)  # 0–0.3 s
     print(f"shooting: {timing['steps_per_s']:.3g} step equivalents/s, {timing['fraction_of_ceiling']:.2f} of the "
           f"ceiling ({timing['ceiling_steps_per_s']:.3g}; load {timing['load_1min']})")  # fmt: skip
     print(f"shooting + multipliers at 3300 rev/min, 13 µm: {shoot_ms:.1f} ms ({orbit.iterations} Newton iterations, "
