@@ -36,7 +36,7 @@ from .layout import (C_EVENTS, C_NFEV, C_STEPS, C_SUBSTEPS, N_COUNTERS, N_PARAMS
                      P_MASS, P_OMEGA, P_OMEGA_C, P_THETA0, P_WX, P_WY, STATUS_OK, Params, axpy, rk4_combine,
                      state_status)  # fmt: skip
 from .rhs import acceleration, rotor_tangent_column
-from .steppers import half_step_rotations, rk4_step, step_angles, work_arrays
+from .steppers import cage_step_angles, half_step_rotations, rk4_step, shaft_step_angles, work_arrays
 from .windows import fire_events, open_windows, time_at_phase, update_depth
 from .worksharing import fetch_add
 
@@ -161,11 +161,19 @@ def _combine(w, r, lyap):
 
 @njit(cache=True, inline="always")
 def _angles(w, r, t, rot, prm):
-    """The cage and unbalance angles of an RK4 step of lane r from t [s] (:func:`.steppers.step_angles`) into
-    rows _ANG … _ANG + 11."""
-    cage, shaft = step_angles(t, rot, prm)
+    """The cage angles of an RK4 step of lane r from t [s] (:func:`.steppers.cage_step_angles`) into rows
+    _ANG … _ANG + 5."""
+    cage = cage_step_angles(t, rot, prm)
     for k in range(6):
         w[_ANG + k, r] = cage[k]
+
+
+@njit(cache=True, inline="always")
+def _shaft_angles(w, r, t, rot, prm):
+    """The unbalance's angles of an RK4 step of lane r from t [s] (:func:`.steppers.shaft_step_angles`) into rows
+    _ANG + 6 … _ANG + 11."""
+    shaft = shaft_step_angles(t, rot, prm)
+    for k in range(6):
         w[_ANG + 6 + k, r] = shaft[k]
 
 
@@ -267,6 +275,9 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
             _record_first(rec, acc, i, r, (U0[i, 0], U0[i, 1], U0[i, 2], U0[i, 3]))
             iout[r] = 1
     vy0, vyb = _velocity_buffer(runs, save_from, nst, rec[1].shape[1])
+    unbalance = False
+    for r in range(w.shape[1]):
+        unbalance |= lp[P_FU, r] != 0.0
     keep_states = rec[0].shape[1] > 0
     for n in range(n_max):
         edge = False
@@ -288,6 +299,10 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
                     start[k, r] = w[_X + k, r] if k < 4 else w[_P + k - 4, r]
         for r in range(w.shape[1]):
             _angles(w, r, w[_TC, r], (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r]), _lane_params(lp, r))
+        if unbalance:  # without one the unbalance's rows keep the zeros shaft_step_angles gives (w starts at 0)
+            for r in range(w.shape[1]):
+                _shaft_angles(w, r, w[_TC, r], (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r]),
+                              _lane_params(lp, r))  # fmt: skip
         _rk4_lanes(w, lp, cphi, sphi, depth, lyap)
         for r in range(w.shape[1]):
             _combine(w, r, lyap)

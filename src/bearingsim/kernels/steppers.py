@@ -77,19 +77,32 @@ def rk4_step(U, t, h, rot, prm, cphi, sphi, depth, P, work):
 @njit(cache=True, inline="always")
 def step_angles(t, rot, prm):
     """The angles an RK4 step from t [s] needs, from its half-step rotations ``rot`` (:func:`half_step_rotations`):
-    (cos, sin) of θ_1 (eq. (4)) at the step's start, middle and end, and those of the unbalance (zeros without
-    one). The single-run stepper and the lane kernels both take them from here."""
-    ch, sh, chu, shu = rot
+    (cos, sin) of θ_1 (eq. (4)) at the step's start, middle and end (:func:`cage_step_angles`), and those of the
+    unbalance (:func:`shaft_step_angles`). The single-run stepper and the lane kernels both take them from here."""
+    return cage_step_angles(t, rot, prm), shaft_step_angles(t, rot, prm)
+
+
+@njit(cache=True, inline="always")
+def cage_step_angles(t, rot, prm):
+    """(cos, sin) of θ_1 (eq. (4)) at the start, middle and end of an RK4 step from t [s]: one libm pair at the
+    start, then the half-step rotation of ``rot`` (:func:`half_step_rotations`) twice."""
+    ch, sh = rot[0], rot[1]
     c0, s0 = cage_angle(t, prm)
     cm, sm = rotate(c0, s0, ch, sh)
     ce, se = rotate(cm, sm, ch, sh)
+    return c0, s0, cm, sm, ce, se
+
+
+@njit(cache=True, inline="always")
+def shaft_step_angles(t, rot, prm):
+    """(cos, sin) of the unbalance's angle ωt at the same three times, or zeros without an unbalance (f_u = 0)."""
+    chu, shu = rot[2], rot[3]
     if prm.fu != 0.0:
         cu0, su0 = math.cos(prm.omega * t), math.sin(prm.omega * t)
         cum, sum_ = rotate(cu0, su0, chu, shu)
         cue, sue = rotate(cum, sum_, chu, shu)
-    else:
-        cu0 = su0 = cum = sum_ = cue = sue = 0.0
-    return (c0, s0, cm, sm, ce, se), (cu0, su0, cum, sum_, cue, sue)
+        return cu0, su0, cum, sum_, cue, sue
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
 @njit(cache=True, inline="always")
