@@ -145,16 +145,27 @@ def measure(n_runs: int = 256, nsteps: int = 2000, repeats: int = 3, dt: float =
 
 
 def interleaved(timed, repeats: int = 3, n_runs: int = 256, nsteps: int = 4000, t_start: float = T_START) -> dict:
-    """Run ``timed()`` (returns (wall [s], steps)) and the ceiling alternately ``repeats`` times in this
-    process: medians and ranges of both and the fraction of the ceiling, with the load beside them (on a
-    shared machine only the ratio of neighbouring measurements means much); the ceiling from t_start [s]."""
+    """Run ``timed()`` (returns (wall [s], steps)) ``repeats`` times in this process, the ceiling (from
+    t_start [s]) before the first and after each: medians and ranges of both and the fraction of the ceiling,
+    with the load beside them (on a shared machine only the ratio of neighbouring measurements means much).
+
+    Each timed run is compared with the geometric mean of the ceiling just before and just after it, each of
+    those the median of three ceiling runs: the machine's speed drifts during a sweep of 20 s, and one short
+    ceiling run before it (as before this session) stood for the sweep's whole span."""
     walls, rates, ceilings, loads = [], [], [], []
+
+    def sample() -> float:
+        return measure(n_runs, nsteps, 3, t_start=t_start)["ceiling_steps_per_s"]
+
+    before = sample()
     for _ in range(repeats):
-        ceilings.append(measure(n_runs, nsteps, 1, t_start=t_start)["ceiling_steps_per_s"])
         wall, steps = timed()
+        after = sample()
         walls.append(wall)
         rates.append(steps / wall)
+        ceilings.append(math.sqrt(before * after))
         loads.append(load())
+        before = after
     fractions = np.array(rates) / np.array(ceilings)
     return {"wall_s": float(np.median(walls)), "wall_range_s": [min(walls), max(walls)],
             "steps_per_s": float(np.median(rates)), "steps_per_s_range": [min(rates), max(rates)],
