@@ -126,7 +126,8 @@ def problem_arrays(n_runs: int):
     return U, tuple(np.ascontiguousarray(P[:, c]) for c in cols), (cphi, sphi)
 
 
-def measure(n_runs: int = 256, nsteps: int = 2000, repeats: int = 3, dt: float = 1e-5, t_start: float = T_START) -> dict:
+def measure(n_runs: int = 256, nsteps: int = 2000, repeats: int = 3, dt: float = 1e-5,
+            t_start: float = T_START) -> dict:
     """Steps/s of the ceiling kernel on all cores from t_start [s] (:data:`T_START`): median, min, max over
     ``repeats`` timed runs."""
     n_runs = max(LANES, n_runs // LANES * LANES)
@@ -150,8 +151,8 @@ def interleaved(timed, repeats: int = 3, n_runs: int = 256, nsteps: int = 4000, 
     with the load beside them (on a shared machine only the ratio of neighbouring measurements means much).
 
     Each timed run is compared with the geometric mean of the ceiling just before and just after it, each of
-    those the median of three ceiling runs: the machine's speed drifts during a sweep of 20 s, and one short
-    ceiling run before it (as before this session) stood for the sweep's whole span."""
+    those the median of three ceiling runs: the machine's speed drifts during a sweep of 20 s, which one short
+    ceiling run before it cannot stand for."""
     walls, rates, ceilings, loads = [], [], [], []
 
     def sample() -> float:

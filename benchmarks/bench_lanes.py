@@ -4,7 +4,8 @@ The full study of bench_sweep.py (4 cases × 3 clearances × 451 speeds, 0.5 s +
 into its chunks of 64 runs; a sample of chunks spread over every case and clearance is integrated by the lane
 kernel exactly as a sweep integrates it (``ProblemBatch.record_sweep``: defects, step splitting, the
 record's ẏ, Poincaré sections and statistics), without the metrics and the store, each beside a run of the
-ceiling kernel (bench_ceiling.py) in the same process. Prints the fraction of the ceiling per chunk and its
+ceiling kernel (bench_ceiling.py) in the same process: each chunk against the geometric mean of the ceiling
+(median of three runs) just before and just after it. Prints the fraction of the ceiling per chunk and its
 median and range, plain and with the largest Lyapunov exponent; the last line is one JSON object.
 
 Run: ``python benchmarks/bench_lanes.py [--chunks N] [--lyapunov]``.
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -63,15 +65,23 @@ def main() -> dict:
     walls = []
     rates = {m: [] for m in modes}
     ceilings = []
+
+    def ceiling_now() -> float:  # the median of three ceiling runs; each chunk against the mean of its two sides
+        return measure(256, 4000, 3)["ceiling_steps_per_s"]
+
+    before = ceiling_now()
     for c in sample:
         problem = chunk_problem(spec, int(c))
-        ceiling = measure(256, 4000, 1)["ceiling_steps_per_s"]
+        timings = {m: timed(*problem, m) for m in modes}
+        after = ceiling_now()
+        ceiling = math.sqrt(before * after)
+        before = after
         ceilings.append(ceiling)
         first = spec.scenario(spec.chunk_runs(int(c)).start)
         line = [f"chunk {c:3d} ({first.defects[0].location if first.defects else 'normal'}, "
                 f"{first.clearance * 1e6:.0f} µm):"]  # fmt: skip
         for m in modes:
-            wall, steps = timed(*problem, m)
+            wall, steps = timings[m]
             if not m:
                 walls.append(wall)
             rates[m].append(steps / wall)

@@ -64,6 +64,45 @@ def test_lanes_equal_single_runs_bit_for_bit(max_disp):
         assert 0 < failed < len(SCENARIOS)
 
 
+def _lane_counters(batch, dt, nsteps, save_from, options, lyapunov=None):
+    """Every counter of every run from the lane kernel itself (the batch's own interface returns the steps only)."""
+    n = batch.size
+    counters = np.zeros((n, lanes.N_COUNTERS), dtype=np.int64)
+    status, fail_time = np.zeros(n, dtype=np.int64), np.zeros(n)
+    groups = lanes.lane_groups(nsteps)
+    args = (batch.params, batch.balls, batch.windows, batch.n_win, options.packed(), lanes.empty_record(n), counters)
+    if lyapunov is None:
+        lanes.integrate_lanes(groups, 2, batch.initial_state, 0.0, dt, nsteps, save_from, *args, status, fail_time)
+    else:
+        n_transient, per_period = lyapunov
+        lanes.integrate_lyapunov_lanes(groups, 2, batch.initial_state, 0.0, dt, n_transient, nsteps - n_transient,
+                                       per_period, save_from, *args, np.zeros(n), status, fail_time)  # fmt: skip
+    return counters, status
+
+
+@pytest.mark.parametrize("max_disp", [1e-3, 2.2e-5])
+def test_lane_counters_equal_the_single_runs(max_disp):
+    """Steps, sub-steps, evaluations and events of every run — failed ones too — as the single-run driver counts
+    them: the lanes count a run's steps when it ends and the pieces of each step it splits alone (_edge_lane)."""
+    options = Options(max_displacement=max_disp)
+    dt, nsteps = plans()
+    batch = ProblemBatch.from_scenarios(SCENARIOS)
+    counters, status = _lane_counters(batch, dt, nsteps, nsteps + 1, options)
+    events = 0
+    for i, s in enumerate(SCENARIOS):
+        run = single(s, dt[i], nsteps[i], nsteps[i] + 1, options)
+        assert status[i] == run.status
+        got = dict(zip(("steps", "substeps", "nfev", "newton_iterations", "events"), counters[i].tolist()))
+        assert got == run.counts, (i, got, run.counts)
+        events += got["events"]
+    assert events > 0 and np.any(counters[:, lanes.C_SUBSTEPS] > counters[:, lanes.C_STEPS])  # edges were split
+    # The tangent kernel takes the same steps and pieces.
+    per_period = np.array([round(s.vc_period / d) for s, d in zip(SCENARIOS, dt)])
+    lyap, status_l = _lane_counters(batch, dt, nsteps, nsteps + 1, options, (nsteps // 3, per_period))
+    np.testing.assert_array_equal(status_l, status)
+    np.testing.assert_array_equal(lyap, counters)
+
+
 def test_lanes_do_not_depend_on_grouping_or_threads():
     dt, nsteps = plans(duration=0.01)
     save_from = np.zeros_like(nsteps)

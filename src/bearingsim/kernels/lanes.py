@@ -295,8 +295,11 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
             edge |= split[r]
         if edge:  # the start of the lanes that take their step alone
             for r in range(w.shape[1]):
-                for k in range(8):
-                    start[k, r] = w[_X + k, r] if k < 4 else w[_P + k - 4, r]
+                if split[r]:
+                    for k in range(4):
+                        start[k, r] = w[_X + k, r]
+                        if lyap is not None:
+                            start[4 + k, r] = w[_P + k, r]
         for r in range(w.shape[1]):
             _angles(w, r, w[_TC, r], (rot_dt[0, r], rot_dt[1, r], rot_dt[2, r], rot_dt[3, r]), _lane_params(lp, r))
         if unbalance:  # without one the unbalance's rows keep the zeros shaft_step_angles gives (w starts at 0)
@@ -308,12 +311,11 @@ def run_group(runs, U0, t0, dt, nsteps, save_from, P, balls, windows, n_win, opt
             _combine(w, r, lyap)
         if edge:
             for r in range(w.shape[1]):
-                if split[r]:  # its pieces are counted instead of the vector step counted when it ends (_count)
-                    cnt[C_SUBSTEPS, r] -= 1
-                    cnt[C_NFEV, r] -= 4
+                if split[r]:
                     _edge_lane(w, r, runs[r], start, lp, cphi, sphi, depth, depth_r, Phi, work, tiny[r], rot_dt, cnt,
                                is_open, next_ev, next_tau, windows, n_win)  # fmt: skip
-        # After the step, as drive(): count it, check the state, record it, renormalise Φ. The common case —
+        # After the step, as drive(): check the state, record it, renormalise Φ (a lane's steps are counted when
+        # it ends, _count). The common case —
         # every running lane fine and recording (or not yet), none starting its record, taking a section,
         # renormalising or ending — is one vector loop and the record's stores.
         busy = False
@@ -464,7 +466,8 @@ def _finish_record(rec, acc, runs, iout, w, vy0, vyb, save_from):
 @njit(cache=True)
 def _after_step(w, acc, n, runs, active, status, fail_time, max_disp, first_save, iout, rec, nst, next_renorm,
                 cnt, lyap):  # fmt: skip
-    """The lanes' bookkeeping after step n where some lane fails, saves, renormalises or ends (drive()'s)."""
+    """The lanes' bookkeeping after step n where some lane fails, saves, renormalises or ends (drive()'s); a lane
+    that fails or ends has its steps counted (:func:`_count`)."""
     for r in range(w.shape[1]):
         if not active[r]:
             continue
@@ -538,6 +541,8 @@ def _edge_lane(w, r, i, start, lp, cphi, sphi, depth, depth_r, P, work, tiny, ro
     Before, every lane took every piece of such a step, masked: a second vector pass (or more) for each step in
     which any of the 16 lanes met an edge (1 step in 10 with a ball defect)."""
     win_ball, win_rate, win_phase, win_half, win_depth, glob, offsets, profile = windows
+    cnt[C_SUBSTEPS, r] -= 1  # its pieces are counted here instead of the vector step _count counts at the end
+    cnt[C_NFEV, r] -= 4
     prm = _lane_params(lp, r)
     nw = n_win[i]
     U = (start[0, r], start[1, r], start[2, r], start[3, r])

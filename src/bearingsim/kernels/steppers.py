@@ -24,7 +24,7 @@ def rotate(c, s, ch, sh):
 @njit(cache=True, inline="always")
 def half_step_rotations(h, prm):
     """(cos, sin) of ω_c h/2 and of ω h/2: how far the balls and the unbalance turn in half a step h [s]. Without
-    an unbalance the latter are (1, 0), not computed: :func:`step_angles` reads them only with one (a split step
+    an unbalance the latter are (1, 0), not computed: :func:`shaft_step_angles` reads them only with one (a split step
     takes two pieces, each with its own rotations, so this saves 4 of a split step's libm calls)."""
     ch, sh = math.cos(0.5 * prm.omega_c * h), math.sin(0.5 * prm.omega_c * h)
     if prm.fu != 0.0:
@@ -78,7 +78,8 @@ def rk4_step(U, t, h, rot, prm, cphi, sphi, depth, P, work):
 def step_angles(t, rot, prm):
     """The angles an RK4 step from t [s] needs, from its half-step rotations ``rot`` (:func:`half_step_rotations`):
     (cos, sin) of θ_1 (eq. (4)) at the step's start, middle and end (:func:`cage_step_angles`), and those of the
-    unbalance (:func:`shaft_step_angles`). The single-run stepper and the lane kernels both take them from here."""
+    unbalance (:func:`shaft_step_angles`): the single-run stepper's. The lane kernels call the two themselves, the
+    unbalance's only in a group with one."""
     return cage_step_angles(t, rot, prm), shaft_step_angles(t, rot, prm)
 
 
