@@ -8,6 +8,7 @@ import pytest
 
 import bearingsim as bs
 from bearingsim.kernels import Options, Problem, ProblemBatch, lanes
+from bearingsim.kernels.problem import _counts as counts_of
 from bearingsim.kernels.worksharing import fetch_add, thread_loops
 from bearingsim.speed_profile import SpeedProfile
 from bearingsim.structure import StructuralPath
@@ -92,7 +93,7 @@ def test_lane_counters_equal_the_single_runs(max_disp):
     for i, s in enumerate(SCENARIOS):
         run = single(s, dt[i], nsteps[i], nsteps[i] + 1, options)
         assert status[i] == run.status
-        got = dict(zip(("steps", "substeps", "nfev", "newton_iterations", "events"), counters[i].tolist()))
+        got = counts_of(counters[i])  # the single run's own naming of the counters
         assert got == run.counts, (i, got, run.counts)
         events += got["events"]
     assert events > 0 and np.any(counters[:, lanes.C_SUBSTEPS] > counters[:, lanes.C_STEPS])  # edges were split
