@@ -129,3 +129,34 @@ def test_kernel_contact_force_is_the_ordered_sum_over_loaded_balls(n_balls):
                 loaded += 1
         assert struct.pack("2d", fx[i], fy[i]) == struct.pack("2d", rx, ry), (i, fx[i], rx, fy[i], ry)
     assert 0.1 * n * n_balls < loaded < 0.7 * n * n_balls  # both loaded and unloaded balls, in every case
+
+
+@pytest.mark.parametrize("clearance_um", [-5.0, -0.5, 0.0, 5.0, 30.0])
+@pytest.mark.parametrize("load", [(0.0, 300.0), (30.0, 300.0), (-200.0, 500.0), (150.0, 150.0), (0.0, 5000.0)])
+def test_static_equilibrium_balances_the_load(clearance_um, load):
+    """The returned displacement carries the load: Σ of eq. (2) = W to 1e-12 of |W|, for preloads, clearances
+    and sideways loads (a load 10° off the vertical on a 5 µm clearance used to stop with scipy's "f(a) and f(b)
+    must have different signs": the scan solved the radius in every direction, also where it had no root)."""
+    from bearingsim.model import problem, static_equilibrium
+
+    s = bs.Scenario(clearance=clearance_um * 1e-6, load_x=load[0], load_y=load[1], theta0=0.3)
+    for t in (0.0, 0.0123):
+        u = static_equilibrium(s, t)
+        fx, fy = problem(s).contact_force(t, u[0], u[1], defects=False)
+        assert math.hypot(fx[0] - load[0], fy[0] - load[1]) <= 1e-12 * math.hypot(*load), (t, u)
+
+
+def test_contact_force_at_one_time_is_contact_force():
+    """Problem.contact_force_at (the static equilibrium's evaluator) gives contact_force's bits."""
+    import struct
+
+    from bearingsim.model import problem
+
+    p = problem(bs.Scenario(clearance=2e-6, defects=(bs.Defect("outer"),)))
+    rng = np.random.default_rng(7)
+    for t in rng.uniform(0, 0.2, 20):
+        for defects in (False, True):
+            f = p.contact_force_at(t, defects)
+            for x, y in rng.normal(0, 2e-5, (10, 2)):
+                fx, fy = p.contact_force(t, x, y, defects)
+                assert struct.pack("2d", *f(x, y)) == struct.pack("2d", fx[0], fy[0])

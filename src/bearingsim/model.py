@@ -265,10 +265,10 @@ def static_equilibrium(s: Scenario, t: float = 0.0) -> np.ndarray:
     norm = float(np.linalg.norm(W))
     if norm == 0.0:
         return np.zeros(2)
-    prob = problem(s)
+    contact_force = problem(s).contact_force_at(t, defects=False)
 
     def force(u):
-        return np.concatenate(prob.contact_force(t, u[0], u[1], defects=False))
+        return np.array(contact_force(u[0], u[1]))
 
     def radius(phi):
         e = np.array([np.cos(phi), np.sin(phi)])
@@ -276,6 +276,8 @@ def static_equilibrium(s: Scenario, t: float = 0.0) -> np.ndarray:
         lo, hi = min(s.clearance, 0.0) - 1e-6, max(s.clearance, 0.0) + 10 * (norm / K) ** (2 / 3) + 1e-6
         while g(hi) < 0:
             hi *= 2
+        while g(lo) > 0:  # a preload (γ < 0) can push back along e even at r = γ: further back (lo < 0)
+            lo *= 2
         return brentq(g, lo, hi, xtol=1e-20, rtol=1e-14)
 
     def perpendicular(phi):
@@ -284,15 +286,29 @@ def static_equilibrium(s: Scenario, t: float = 0.0) -> np.ndarray:
 
     phi0 = np.arctan2(W[1], W[0])
     offsets = np.linspace(-np.pi / 2, np.pi / 2, 181)
-    values = np.array([perpendicular(phi0 + o) for o in offsets])
-    brackets = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
-    if values[90] == 0.0:
+    values = {}  # the residual on the grid of offsets, evaluated where the search needs it
+
+    def value(i):
+        if i not in values:
+            values[i] = perpendicular(phi0 + offsets[i])
+        return values[i]
+
+    if value(90) == 0.0:
         phi = phi0
-    elif brackets.size:
-        i = brackets[np.argmin(np.abs(offsets[brackets]))]
-        phi = brentq(perpendicular, phi0 + offsets[i], phi0 + offsets[i + 1], xtol=1e-15)
     else:
-        raise ComputationError(f"no static equilibrium found for the load ({s.load_x:g}, {s.load_y:g}) N")
+        # The sign change nearest the load's direction (the smallest |offset|, the lower index on a tie): the
+        # intervals in that order, the first with a sign change taken. The residual is evaluated only on the
+        # way there (about 3 of the 181 points for a load near a principal direction, each a root finding of
+        # its own), and the same interval is found as by scanning them all — except that a direction far from the
+        # load whose radius has no bracket no longer stops it (scipy's "f(a) and f(b) must have different signs",
+        # before: tests/test_contact.py). Sixty static equilibria and their natural frequencies: 2.7 s → 0.5 s
+        # (measured).
+        for i in sorted(range(offsets.size - 1), key=lambda i: (abs(offsets[i]), i)):
+            if np.sign(value(i)) != np.sign(value(i + 1)):
+                phi = brentq(perpendicular, phi0 + offsets[i], phi0 + offsets[i + 1], xtol=1e-15)
+                break
+        else:
+            raise ComputationError(f"no static equilibrium found for the load ({s.load_x:g}, {s.load_y:g}) N")
     return radius(phi) * np.array([np.cos(phi), np.sin(phi)])
 
 
