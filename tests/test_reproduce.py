@@ -57,6 +57,23 @@ def test_rerun_reuses_the_sweep(reproduction):
     assert sweep[1] == "0" and int(sweep[2]) > 0  # no chunk computed again
 
 
+def test_a_job_beside_gives_the_same_value_and_raises_the_same_error():
+    """The second process of a full reproduction (its calibration runs there beside the continuation and the
+    figures): the value a call returns there, an exception raised there, and the call here when none starts."""
+    from bearingsim.errors import InputError
+    from bearingsim.geometry import get_bearing
+    from bearingsim.reproduce.run import BesideJob
+
+    job = BesideJob(get_bearing, "6205")
+    assert job._proc is not None  # it did run in a second process
+    assert job.result() == get_bearing("6205") and job.wall > 0
+    job = BesideJob(get_bearing, "no such bearing")
+    with pytest.raises(InputError, match="no such bearing"):
+        job.result()
+    job = BesideJob(lambda n: n + 1, 1)  # not importable by name: the child cannot find it, so it runs here
+    assert job.result() == 2 and job._path is None
+
+
 def _chromium():
     for name in ("chromium", "chromium-browser", "google-chrome"):
         path = shutil.which(name)

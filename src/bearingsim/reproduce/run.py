@@ -116,7 +116,6 @@ def reproduce(out: str | Path = "reproduction", quick: bool = False, data_dir=No
     t = _stage(bar, stages[2])
     rows, measured = measurement_rows(data_dir)
     rep.spectral += rows
-    rep.features = _features(data_dir, quick)
     rep.timings["measurements"] = time.perf_counter() - t
     bar.update()
 
@@ -125,17 +124,28 @@ def reproduce(out: str | Path = "reproduction", quick: bool = False, data_dir=No
     rep.timings["sweep"] = time.perf_counter() - t
     bar.update()
 
-    t = _stage(bar, stages[4])
-    branches = _continuation(rep, st)
-    rep.timings["continuation"] = time.perf_counter() - t
-    bar.update()
+    # The full run's calibration (one core) on the core the continuation and the figures leave idle.
+    features = BesideJob(_features, data_dir, quick) if not quick else None
+    try:
+        t = _stage(bar, stages[4])
+        branches = _continuation(rep, st)
+        rep.timings["continuation"] = time.perf_counter() - t
+        bar.update()
 
-    t = _stage(bar, stages[5])
-    _figures(rep, ds, branches, runs, measured)
-    rep.timings["figures"] = time.perf_counter() - t
-    bar.update()
+        t = _stage(bar, stages[5])
+        _figures(rep, ds, branches, runs, measured)
+        rep.timings["figures"] = time.perf_counter() - t
+        bar.update()
 
-    t = _stage(bar, stages[6])
+        t = _stage(bar, stages[6])
+        rep.features = features.result() if features else _features(data_dir, quick)
+        if features:
+            rep.timings["features (beside continuation and figures)"] = features.wall
+            rep.timings["features: waited for"] = time.perf_counter() - t
+    finally:
+        if features:
+            features.close()
+    t = time.perf_counter()
     rep.regimes = judge_regimes(ds, branches)
     _readings_section(rep, readings_dir)
     from .report import write_html, write_markdown
@@ -282,6 +292,99 @@ def _features(data_dir, quick: bool) -> list[dict]:
         return calibrate_and_predict(data_dir or default_dir())
     except (FileNotFoundError, InputError) as e:  # a calibration record missing or unreadable: say so
         return [{"error": str(e)}]
+
+
+class BesideJob:
+    """``function(*args)`` in a second Python process, while this one goes on: :func:`reproduce` runs
+    :func:`_features` (the full run's calibration of the sensor transfer on CWRU records, ≈ 15–20 s on one core)
+    so beside the continuation and the figures, which use one core each, instead of before them. ``function``
+    must be importable by name (a module-level function); its value comes back pickled, the same objects, and an
+    exception it raises is raised again by :meth:`result`. Where no second process can be started, or it dies
+    without an answer, :meth:`result` calls ``function`` here.
+
+    A plain subprocess (``python -c``, this process's ``sys.path``), not multiprocessing: under "spawn" a caller's
+    script without an ``if __name__ == "__main__"`` guard would be run again in the child, and "fork" copies a
+    process whose compiled kernels have started threads."""
+
+    def __init__(self, function, *args):
+        import os
+        import pickle
+        import subprocess
+        import tempfile
+
+        self.function, self.args = function, args
+        self.wall = 0.0  # [s] the call's own time, wherever it ran
+        self._start, self._value, self._done = time.perf_counter(), None, False
+        fd, self._path = tempfile.mkstemp(prefix="bearingsim-job-", suffix=".pickle")
+        os.close(fd)
+        code = f"import sys\nfrom {__name__} import _beside_child\n_beside_child(sys.stdin.buffer.read(), sys.argv[1])"
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}  # the same packages
+        try:
+            payload = pickle.dumps((function.__module__, function.__qualname__, args))
+            self._proc = subprocess.Popen([sys.executable, "-c", code, self._path], stdin=subprocess.PIPE, env=env)
+            self._proc.stdin.write(payload)
+            self._proc.stdin.close()
+        except (OSError, pickle.PicklingError, AttributeError):  # no second process: result() calls it here
+            self._proc = None
+
+    def result(self):
+        """``function(*args)``, waiting for the second process if it is still at work."""
+        import pickle
+
+        if not self._done and self._proc is not None:
+            self._proc.wait()
+            try:
+                with open(self._path, "rb") as f:
+                    ok, value, self.wall = pickle.load(f)
+            except Exception:  # noqa: BLE001 — it died before answering, or its answer does not load: call it here
+                ok = None
+            self.close()
+            if ok is False:
+                raise value
+            if ok:
+                self._value, self._done = value, True
+        if not self._done:
+            self.close()
+            t = time.perf_counter()
+            self._value, self._done = self.function(*self.args), True
+            self.wall = time.perf_counter() - t
+        return self._value
+
+    def close(self) -> None:
+        """Stop the second process if it still runs (an interrupted reproduction) and remove its file."""
+        import os
+
+        if self._proc is not None and self._proc.poll() is None:
+            self._proc.kill()
+            self._proc.wait()
+        self._proc = None
+        if self._path is not None:
+            try:
+                os.unlink(self._path)
+            except OSError:
+                pass
+            self._path = None
+
+
+def _beside_child(payload: bytes, path: str) -> None:
+    """The second process of :class:`BesideJob`: (True, value, wall [s]), (False, the exception it raised, wall) or
+    (None, why it was not found, wall) into ``path``."""
+    import importlib
+    import pickle
+
+    t = time.perf_counter()
+    try:
+        module, name, args = pickle.loads(payload)
+        function = getattr(importlib.import_module(module), name)
+    except Exception as e:  # noqa: BLE001 — not found here: the parent calls it itself
+        answer = (None, e)
+    else:
+        try:
+            answer = (True, function(*args))
+        except Exception as e:  # noqa: BLE001 — handed to the parent, which raises it
+            answer = (False, e)
+    with open(path, "wb") as f:
+        pickle.dump((*answer, time.perf_counter() - t), f)
 
 
 def measurement_rows(data_dir=None) -> tuple[list[dict], dict]:

@@ -145,16 +145,35 @@ def noise_std(signal: np.ndarray, fs: float, snr_db: float, band: tuple[float, f
     return math.sqrt(p_signal / 10.0 ** (snr_db / 10.0) * (fs / 2) / (hi - lo))
 
 
+#: The last few backgrounds resampled by :func:`_resampled`: (a copy of the input, fs_in, fs_out, result).
+_RESAMPLED: list[tuple] = []
+
+
+def _resampled(x: np.ndarray, fs_in: float, fs_out: float) -> np.ndarray:
+    """``x`` at ``fs_out`` [Hz] by :func:`to_rate`, its filter's edges trimmed; kept for the same samples and rates.
+
+    A calibration draws hundreds of segments of one background record (:mod:`.calibrate`: 105 grid points
+    for each of three records); resampling the whole record for each took a fifth of ``reproduce``'s
+    measurements stage (measured). An entry is reused only for an input equal to its copy, sample for sample
+    (comparing costs a hundredth of resampling), so an array changed in place is resampled again; the
+    resampling is deterministic, so a cached result is the same bits as a fresh one. Read-only."""
+    for entry in _RESAMPLED:
+        if entry[1] == fs_in and entry[2] == fs_out and entry[0].shape == x.shape and np.array_equal(entry[0], x):
+            return entry[3]
+    y, _ = to_rate(x, fs_in, fs_out)
+    edge = int(math.ceil(filter_halfwidth(fs_in, fs_out) * fs_out))
+    y = y[edge : y.size - edge]
+    y.flags.writeable = False
+    _RESAMPLED[:] = [(np.array(x, dtype=float), fs_in, fs_out, y), *_RESAMPLED[:3]]
+    return y
+
+
 def background_segment(measured, fs: float, n: int, rng: np.random.Generator) -> np.ndarray:
     """``n`` samples at ``fs`` [Hz] of a measured record (a :class:`~bearingsim.iotools.MeasuredSignal`,
     m/s²), resampled with the same anti-alias filter, from an offset drawn by ``rng``."""
-    x = measured.data
-    if measured.fs != fs:
-        x, _ = to_rate(x, measured.fs, fs)
-        edge = int(math.ceil(filter_halfwidth(measured.fs, fs) * fs))
-        x = x[edge : x.size - edge]
+    x = measured.data if measured.fs == fs else _resampled(measured.data, measured.fs, fs)
     if x.size < n:
         raise InputError(f"the background record holds {x.size / fs:.3f} s at {fs:g} Hz, shorter than the "
                          f"{n / fs:.3f} s asked for")  # fmt: skip
     start = int(rng.integers(0, x.size - n + 1))
-    return np.asarray(x[start : start + n], dtype=float)
+    return np.array(x[start : start + n], dtype=float)  # a copy: the cached resampling stays as it is
