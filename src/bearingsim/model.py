@@ -276,8 +276,12 @@ def static_equilibrium(s: Scenario, t: float = 0.0) -> np.ndarray:
         lo, hi = min(s.clearance, 0.0) - 1e-6, max(s.clearance, 0.0) + 10 * (norm / K) ** (2 / 3) + 1e-6
         while g(hi) < 0:
             hi *= 2
-        while g(lo) > 0:  # a preload (γ < 0) can push back along e even at r = γ: further back (lo < 0)
+        doublings = 0
+        while g(lo) > 0:  # at ±90° from the load no ball may touch at lo and W·e round below 0: further back
             lo *= 2
+            doublings += 1
+            if doublings > 200:
+                raise ComputationError(f"no radius balances the load along {phi:.6g} rad (static equilibrium)")
         return brentq(g, lo, hi, xtol=1e-20, rtol=1e-14)
 
     def perpendicular(phi):

@@ -4,6 +4,7 @@ numerical statement of §6 beside what the model gives."""
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 from dataclasses import dataclass, field
@@ -125,7 +126,7 @@ def reproduce(out: str | Path = "reproduction", quick: bool = False, data_dir=No
     bar.update()
 
     # The full run's calibration (one core) on the core the continuation and the figures leave idle.
-    features = BesideJob(_features, data_dir, quick) if not quick else None
+    features = BesideJob(_features, data_dir and os.fspath(data_dir), quick) if not quick else None
     try:
         t = _stage(bar, stages[4])
         branches = _continuation(rep, st)
@@ -299,37 +300,42 @@ class BesideJob:
     :func:`_features` (the full run's calibration of the sensor transfer on CWRU records, ≈ 15–20 s on one core)
     so beside the continuation and the figures, which use one core each, instead of before them. ``function``
     must be importable by name (a module-level function); its value comes back pickled, the same objects, and an
-    exception it raises is raised again by :meth:`result`. Where no second process can be started, or it dies
-    without an answer, :meth:`result` calls ``function`` here.
+    exception it raises is raised again by :meth:`result` (with the second process's traceback as a note). Where
+    no second process can be started, or it dies without an answer, :meth:`result` calls ``function`` here.
 
-    A plain subprocess (``python -c``, this process's ``sys.path``), not multiprocessing: under "spawn" a caller's
-    script without an ``if __name__ == "__main__"`` guard would be run again in the child, and "fork" copies a
-    process whose compiled kernels have started threads."""
+    A plain subprocess (``python -P -c``: this process's ``sys.path`` and the package's own folder, never the
+    working directory's modules), not multiprocessing: under "spawn" a caller's script without an
+    ``if __name__ == "__main__"`` guard would be run again in the child, and "fork" copies a process whose
+    compiled kernels have started threads. The child ignores Ctrl-C (this process stops it, :meth:`close`) and
+    exits by itself when this process is gone."""
 
     def __init__(self, function, *args):
-        import os
+        import importlib
         import pickle
         import subprocess
         import tempfile
 
         self.function, self.args = function, args
         self.wall = 0.0  # [s] the call's own time, wherever it ran
-        self._start, self._value, self._done = time.perf_counter(), None, False
+        self._start, self._value, self._done, self._proc = time.perf_counter(), None, False, None
         fd, self._path = tempfile.mkstemp(prefix="bearingsim-job-", suffix=".pickle")
         os.close(fd)
+        top = importlib.import_module(__name__.split(".")[0])
+        paths = [str(Path(top.__file__).resolve().parent.parent), *(p for p in sys.path if p)]
         code = f"import sys\nfrom {__name__} import _beside_child\n_beside_child(sys.stdin.buffer.read(), sys.argv[1])"
-        env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}  # the same packages
         try:
-            payload = pickle.dumps((function.__module__, function.__qualname__, args))
-            self._proc = subprocess.Popen([sys.executable, "-c", code, self._path], stdin=subprocess.PIPE, env=env)
+            payload = pickle.dumps((os.getpid(), function.__module__, function.__qualname__, args))
+            self._proc = subprocess.Popen([sys.executable, "-P", "-c", code, self._path], stdin=subprocess.PIPE,
+                                          env={**os.environ, "PYTHONPATH": os.pathsep.join(paths)})  # fmt: skip
             self._proc.stdin.write(payload)
             self._proc.stdin.close()
-        except (OSError, pickle.PicklingError, AttributeError):  # no second process: result() calls it here
-            self._proc = None
+        except Exception:  # noqa: BLE001 — arguments that do not pickle, no process, a broken pipe: run it here
+            self.close()
 
     def result(self):
         """``function(*args)``, waiting for the second process if it is still at work."""
         import pickle
+        import warnings
 
         if not self._done and self._proc is not None:
             self._proc.wait()
@@ -337,12 +343,15 @@ class BesideJob:
                 with open(self._path, "rb") as f:
                     ok, value, self.wall = pickle.load(f)
             except Exception:  # noqa: BLE001 — it died before answering, or its answer does not load: call it here
-                ok = None
+                ok, value = None, "no answer came back"
             self.close()
             if ok is False:
                 raise value
             if ok:
                 self._value, self._done = value, True
+            else:
+                warnings.warn(f"{self.function.__qualname__} ran here after all: the second process failed "
+                              f"({value})", RuntimeWarning, stacklevel=2)  # fmt: skip
         if not self._done:
             self.close()
             t = time.perf_counter()
@@ -352,8 +361,6 @@ class BesideJob:
 
     def close(self) -> None:
         """Stop the second process if it still runs (an interrupted reproduction) and remove its file."""
-        import os
-
         if self._proc is not None and self._proc.poll() is None:
             self._proc.kill()
             self._proc.wait()
@@ -371,17 +378,33 @@ def _beside_child(payload: bytes, path: str) -> None:
     (None, why it was not found, wall) into ``path``."""
     import importlib
     import pickle
+    import signal
+    import threading
+    import traceback
 
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the parent, which stops this process
     t = time.perf_counter()
     try:
-        module, name, args = pickle.loads(payload)
+        parent, module, name, args = pickle.loads(payload)
         function = getattr(importlib.import_module(module), name)
     except Exception as e:  # noqa: BLE001 — not found here: the parent calls it itself
-        answer = (None, e)
+        answer = (None, repr(e))
     else:
+
+        def orphaned():  # the parent is gone (killed): nobody will read the answer
+            while os.getppid() == parent:
+                time.sleep(1.0)
+            os._exit(1)
+
+        threading.Thread(target=orphaned, daemon=True).start()
         try:
             answer = (True, function(*args))
         except Exception as e:  # noqa: BLE001 — handed to the parent, which raises it
+            e.add_note(f"raised in the second process of BesideJob:\n{traceback.format_exc()}")
+            try:
+                pickle.loads(pickle.dumps(e))
+            except Exception:  # noqa: BLE001 — an exception that does not unpickle: its text, as a RuntimeError
+                e = RuntimeError(f"{type(e).__name__}: {e}\n{traceback.format_exc()}")
             answer = (False, e)
     with open(path, "wb") as f:
         pickle.dump((*answer, time.perf_counter() - t), f)

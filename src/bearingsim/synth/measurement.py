@@ -145,7 +145,7 @@ def noise_std(signal: np.ndarray, fs: float, snr_db: float, band: tuple[float, f
     return math.sqrt(p_signal / 10.0 ** (snr_db / 10.0) * (fs / 2) / (hi - lo))
 
 
-#: The last few backgrounds resampled by :func:`_resampled`: (a copy of the input, fs_in, fs_out, result).
+#: The last two backgrounds resampled by :func:`_resampled`: (a copy of the input, fs_in, fs_out, result).
 _RESAMPLED: list[tuple] = []
 
 
@@ -164,7 +164,7 @@ def _resampled(x: np.ndarray, fs_in: float, fs_out: float) -> np.ndarray:
     edge = int(math.ceil(filter_halfwidth(fs_in, fs_out) * fs_out))
     y = y[edge : y.size - edge]
     y.flags.writeable = False
-    _RESAMPLED[:] = [(np.array(x, dtype=float), fs_in, fs_out, y), *_RESAMPLED[:3]]
+    _RESAMPLED[:] = [(np.array(x, dtype=float), fs_in, fs_out, y), *_RESAMPLED[:1]]
     return y
 
 
