@@ -391,10 +391,13 @@ def _beside_child(payload: bytes, path: str) -> None:
         answer = (None, repr(e))
     else:
 
-        def orphaned():  # the parent is gone (killed): nobody will read the answer
+        def orphaned():  # the parent is gone (killed): nobody will read the answer, nor remove its file
             while os.getppid() == parent:
                 time.sleep(1.0)
-            os._exit(1)
+            try:
+                os.unlink(path)
+            finally:
+                os._exit(1)
 
         threading.Thread(target=orphaned, daemon=True).start()
         try:
