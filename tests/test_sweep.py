@@ -53,7 +53,9 @@ def test_deterministic_across_threads_and_chunk_sizes(tmp_path):
     xr.testing.assert_identical(data_only(open_sweep(tmp_path / "a.zarr")), data_only(open_sweep(tmp_path / "b.zarr")))
 
 
-SWEEP_ARGS = ["sweep", "--case", "normal,outer", "--clearance", "13um", "--rpm", "1000:3300:100", "--transient",
+# 93 chunks: the lane kernel finishes a chunk of two runs in ≈ 20 ms, so the kill below has ≈ 2 s to see three of
+# them done (with 24 chunks the window was 0.5 s, and a CI run once missed it: the sweep finished first).
+SWEEP_ARGS = ["sweep", "--case", "normal,outer", "--clearance", "13um", "--rpm", "1000:3300:25", "--transient",
               "0.6s", "--record", "0.6s", "--chunk-size", "2", "--threads", "1", "--quiet", "--json"]  # fmt: skip
 
 
