@@ -281,8 +281,9 @@ def judge_spectra(runs: dict) -> tuple[list[dict], list[list[str]]]:
 
 
 def _features(data_dir, quick: bool) -> list[dict]:
-    """Beyond the frequencies (full run only: about 30 s): an interim linear sensor transfer function calibrated
-    on one record per fault type and the other records predicted (:mod:`bearingsim.synth.calibrate`)."""
+    """Beyond the frequencies: an interim linear sensor transfer function calibrated on one record per fault type
+    and the other records predicted (:mod:`bearingsim.synth.calibrate`). Full run only: 16–20 s on one core, which
+    :func:`reproduce` spends in a second process beside the continuation and the figures (:class:`BesideJob`)."""
     from ..errors import InputError
     from ..iotools.cwru import resolve_data_dir as default_dir
     from ..synth.calibrate import calibrate_and_predict
@@ -317,7 +318,7 @@ class BesideJob:
 
         self.function, self.args = function, args
         self.wall = 0.0  # [s] the call's own time, wherever it ran
-        self._start, self._value, self._done, self._proc = time.perf_counter(), None, False, None
+        self._value, self._done, self._proc = None, False, None
         fd, self._path = tempfile.mkstemp(prefix="bearingsim-job-", suffix=".pickle")
         os.close(fd)
         top = importlib.import_module(__name__.split(".")[0])
