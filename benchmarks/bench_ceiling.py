@@ -9,6 +9,10 @@ Parallel over blocks of lanes on all cores.
 What it measures is the hardware's limit for this arithmetic (IEEE order, no fastmath): the production sweep
 kernel's steps/s divided by this is its ``fraction_of_ceiling``. Other benchmarks import :func:`measure`.
 
+A single run has no lanes: :func:`scalar_kernel` is its ceiling, the same RK4 for one run in the tightest scalar
+form (it computes the drivers' numbers bit for bit, checked each time it is measured); ``bench_simulate.py``
+and ``bench_stability.py`` also report their single runs' ``fraction_of_scalar_ceiling``.
+
 Run: ``python benchmarks/bench_ceiling.py [--quick] [--repeats N]``; the last line is one JSON object.
 """
 
@@ -109,6 +113,111 @@ def ceiling_kernel(U, omega_c, theta0, K, gamma, mass, damping, wy, cphi, sphi, 
         U[0, sl], U[1, sl], U[2, sl], U[3, sl] = x, y, vx, vy
 
 
+@njit(cache=True, inline="always")
+def _scalar_force(x, y, c1, s1, cphi, sphi, K, gamma):
+    """(f_x, f_y) of eq. (2) for one run: the balls in contact (eq. (3)) found first and marked in a bit mask, then
+    their terms added in ball order (an unloaded ball's term is an exact zero, so this is the branch-free sum;
+    for one run it was 1.2–1.3× as fast as that sum, measured)."""
+    fx = 0.0
+    fy = 0.0
+    mask = np.uint64(0)
+    for j in range(cphi.size):
+        c = c1 * cphi[j] - s1 * sphi[j]
+        s = s1 * cphi[j] + c1 * sphi[j]
+        if x * c + y * s - gamma > 0.0:
+            mask |= np.uint64(1) << np.uint64(j)
+    j = 0
+    while mask != 0:
+        if mask & np.uint64(1):
+            c = c1 * cphi[j] - s1 * sphi[j]
+            s = s1 * cphi[j] + c1 * sphi[j]
+            d = x * c + y * s - gamma
+            q = K * d * math.sqrt(d)
+            fx += q * c
+            fy += q * s
+        mask >>= np.uint64(1)
+        j += 1
+    return fx, fy
+
+
+@njit(cache=True)
+def scalar_kernel(U, omega_c, theta0, K, gamma, mass, damping, wy, cphi, sphi, dt, nsteps, t_start):
+    """The ceiling of ONE run: RK4 of eq. (17) for the state U (4,) over ``nsteps`` steps of dt [s] from t_start
+    [s], in place, in the tightest scalar form (no events, no output, no status checks, no counters; ω_c
+    [rad/s], θ_0 [rad], K [N/m^1.5], γ [m], m [kg], c [N s/m], W_y [N] as scalars).
+
+    A single run has no lanes to vectorise across: this is what one core does for it. Its arithmetic is the
+    drivers' own, step for step (the step between the rounded times t_(n+1) − t_n, the cage angle's cosine and
+    sine once per step and rotations for the stages), so for a run without defect, unbalance or side load it
+    computes the drivers' numbers bit for bit: :func:`measure_scalar` checks that on every call."""
+    x, y, vx, vy = U[0], U[1], U[2], U[3]
+    im = 1.0 / mass
+    ch, sh = math.cos(0.5 * omega_c * dt), math.sin(0.5 * omega_c * dt)
+    for n in range(nsteps):
+        t = t_start + n * dt
+        h = (t_start + (n + 1) * dt) - t
+        hh, h6 = 0.5 * h, h / 6.0
+        a = omega_c * t + theta0
+        c0, s0 = math.cos(a), math.sin(a)
+        cm, sm = c0 * ch - s0 * sh, s0 * ch + c0 * sh
+        ce, se = cm * ch - sm * sh, sm * ch + cm * sh
+        fx, fy = _scalar_force(x, y, c0, s0, cphi, sphi, K, gamma)
+        a1x, a1y = (-damping * vx - fx) * im, (wy - damping * vy - fy) * im
+        x2, y2, v2x, v2y = x + hh * vx, y + hh * vy, vx + hh * a1x, vy + hh * a1y
+        fx, fy = _scalar_force(x2, y2, cm, sm, cphi, sphi, K, gamma)
+        a2x, a2y = (-damping * v2x - fx) * im, (wy - damping * v2y - fy) * im
+        x3, y3, v3x, v3y = x + hh * v2x, y + hh * v2y, vx + hh * a2x, vy + hh * a2y
+        fx, fy = _scalar_force(x3, y3, cm, sm, cphi, sphi, K, gamma)
+        a3x, a3y = (-damping * v3x - fx) * im, (wy - damping * v3y - fy) * im
+        x4, y4, v4x, v4y = x + h * v3x, y + h * v3y, vx + h * a3x, vy + h * a3y
+        fx, fy = _scalar_force(x4, y4, ce, se, cphi, sphi, K, gamma)
+        a4x, a4y = (-damping * v4x - fx) * im, (wy - damping * v4y - fy) * im
+        x += h6 * (vx + 2.0 * v2x + 2.0 * v3x + v4x)
+        y += h6 * (vy + 2.0 * v2y + 2.0 * v3y + v4y)
+        vx += h6 * (a1x + 2.0 * a2x + 2.0 * a3x + a4x)
+        vy += h6 * (a1y + 2.0 * a2y + 2.0 * a3y + a4y)
+    U[0], U[1], U[2], U[3] = x, y, vx, vy
+
+
+def scalar_problem(scenario=None, t_start: float = T_START, dt: float = 1e-5):
+    """The arguments of :func:`scalar_kernel` for ``scenario`` (default: the paper's bearing, no defect), with the
+    drivers' state at t_start [s] (from the scenario's initial state), and the drivers' Problem."""
+    import bearingsim as bs
+    from bearingsim.kernels import layout
+    from bearingsim.kernels.problem import Problem
+
+    scenario = bs.Scenario() if scenario is None else scenario
+    if scenario.defects or scenario.unbalance or scenario.load_x or scenario.speed_profile is not None:
+        raise ValueError("the scalar ceiling is the defect-free run without unbalance, side load or speed profile")
+    prob = Problem.from_scenario(scenario)
+    n0 = round(t_start / dt)
+    U = prob.integrate("rk4", 0.0, dt, n0, save_every=max(n0, 1)).U[-1].copy() if n0 else prob.initial_state.copy()
+    p = prob.params.reshape(-1)
+    cols = (layout.P_OMEGA_C, layout.P_THETA0, layout.P_K, layout.P_GAMMA, layout.P_MASS, layout.P_DAMP, layout.P_WY)
+    return prob, U, tuple(float(p[c]) for c in cols), prob.balls
+
+
+def measure_scalar(scenario=None, nsteps: int = 20000, repeats: int = 3, dt: float = 1e-5,
+                   t_start: float = T_START) -> dict:
+    """Steps/s of :func:`scalar_kernel` on one core for ``scenario`` from t_start [s]: median, min, max over
+    ``repeats`` timed runs. Raises if its final state is not the drivers' bit for bit (then it would not be
+    the same arithmetic)."""
+    prob, U, scalars, (cphi, sphi) = scalar_problem(scenario, t_start, dt)
+    t1 = round(t_start / dt) * dt  # where scalar_problem's state is
+    scalar_kernel(U.copy(), *scalars, cphi, sphi, dt, 10, t1)  # compile / load the cache
+    rates, W = [], U
+    for _ in range(repeats):
+        W = U.copy()
+        t0 = time.perf_counter()
+        scalar_kernel(W, *scalars, cphi, sphi, dt, nsteps, t1)
+        rates.append(nsteps / (time.perf_counter() - t0))
+    ref = prob.integrate("rk4", t1, dt, nsteps, save_every=nsteps, U0=U).U[-1]
+    if not np.array_equal(W, ref):
+        raise RuntimeError(f"the scalar ceiling's state {W} is not the drivers' {ref}: not the same arithmetic")
+    return {"ceiling_steps_per_s": float(np.median(rates)), "ceiling_min": float(min(rates)),
+            "ceiling_max": float(max(rates)), "ceiling_repeats": repeats, "ceiling_t_start_s": t_start}  # fmt: skip
+
+
 def problem_arrays(n_runs: int):
     """The paper's bearing (defaults of Scenario, no defect) at n_runs speeds 500–5000 rev/min, as the
     kernel's structure-of-arrays (the parameter vector is read through the kernels' own boundary)."""
@@ -145,18 +254,21 @@ def measure(n_runs: int = 256, nsteps: int = 2000, repeats: int = 3, dt: float =
             "ceiling_max": float(max(rates)), "ceiling_repeats": repeats, "ceiling_t_start_s": t_start}  # fmt: skip
 
 
-def interleaved(timed, repeats: int = 3, n_runs: int = 256, nsteps: int = 4000, t_start: float = T_START) -> dict:
+def interleaved(timed, repeats: int = 3, n_runs: int = 256, nsteps: int = 4000, t_start: float = T_START,
+                sample=None) -> dict:
     """Run ``timed()`` (returns (wall [s], steps)) ``repeats`` times in this process, the ceiling (from
     t_start [s]) before the first and after each: medians and ranges of both and the fraction of the ceiling,
     with the load beside them (on a shared machine only the ratio of neighbouring measurements means much).
+    ``sample()``, if given, measures another ceiling instead (steps/s; e.g. :func:`measure_scalar`'s).
 
     Each timed run is compared with the geometric mean of the ceiling just before and just after it, each of
     those the median of three ceiling runs: the machine's speed drifts during a sweep of 20 s, which one short
     ceiling run before it cannot stand for."""
     walls, rates, ceilings, loads = [], [], [], []
 
-    def sample() -> float:
-        return measure(n_runs, nsteps, 3, t_start=t_start)["ceiling_steps_per_s"]
+    if sample is None:
+        def sample() -> float:
+            return measure(n_runs, nsteps, 3, t_start=t_start)["ceiling_steps_per_s"]
 
     before = sample()
     for _ in range(repeats):
@@ -195,6 +307,11 @@ def main() -> dict:
     print(f"ceiling: {result['ceiling_steps_per_s']:.3g} steps/s (range {result['ceiling_min']:.3g}–"
           f"{result['ceiling_max']:.3g}, {args.repeats} repeats, {result['threads']} threads, load "
           f"{result['load_1min']:.1f})")  # fmt: skip
+    one = measure_scalar(nsteps=20000 if args.quick else 100000, repeats=args.repeats)
+    result.update({"scalar_ceiling_steps_per_s": one["ceiling_steps_per_s"],
+                   "scalar_ceiling_range": [one["ceiling_min"], one["ceiling_max"]]})  # fmt: skip
+    print(f"scalar ceiling (one run, one core): {one['ceiling_steps_per_s']:.3g} steps/s (range "
+          f"{one['ceiling_min']:.3g}–{one['ceiling_max']:.3g}; the drivers' numbers bit for bit)")  # fmt: skip
     print(json.dumps(result))
     return result
 

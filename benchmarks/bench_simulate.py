@@ -4,7 +4,8 @@ scipy's LSODA, on one core. Run on demand: ``python benchmarks/bench_simulate.py
 LSODA is run at the loosest tolerance whose error against a fine reference is no larger than rk4's (both
 errors are measured and printed), so the ratio compares equal accuracy. The last line is one JSON object.
 Targets (2-core machine): rk4 ≥ 8e6 steps/s after compilation (issue 13; ``fraction_of_ceiling``: against
-the ceiling kernel of bench_ceiling.py on the same one core, timed alternately); rk4 ≥ 20× faster than LSODA; a second
+the ceiling kernel of bench_ceiling.py on the same one core, timed alternately; ``fraction_of_scalar_ceiling``:
+against its scalar ceiling, one run in the tightest scalar form); rk4 ≥ 20× faster than LSODA; a second
 `bearingsim simulate` starts (and finishes its 1 s run) in under 2 s thanks to numba's cache.
 """
 
@@ -25,7 +26,7 @@ import numpy as np  # noqa: E402
 import bearingsim as bs  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_ceiling import interleaved  # noqa: E402
+from bench_ceiling import interleaved, measure_scalar  # noqa: E402
 
 
 def best_of(fn, repeat=5):
@@ -49,6 +50,9 @@ def main() -> dict:
     t_rk4, rk4 = best_of(lambda: bs.simulate(s, duration, dt))
     # The ceiling on the same single core, timed alternately with single runs.
     timing = interleaved(lambda: (best_of(lambda: bs.simulate(s, duration, dt), 1)[0], rk4.steps), 5)
+    # And against the scalar ceiling (one run has no lanes to vectorise across), alternately too.
+    scalar = interleaved(lambda: (best_of(lambda: bs.simulate(s, duration, dt), 1)[0], rk4.steps), 5,
+                         sample=lambda: measure_scalar(s, 50000, 3)["ceiling_steps_per_s"])  # fmt: skip
     t_nm, nm = best_of(lambda: bs.simulate(s, duration, dt, method="newmark"))
     ref = bs.simulate(s, duration, 1e-7, save_every=100)
     e_rk4, e_nm = error(rk4, ref), error(nm, ref)
@@ -76,8 +80,17 @@ def main() -> dict:
     print(f"second `bearingsim simulate --no-plots` (1 s simulated, data written): {t_cli:.2f} s wall")
     print(f"rk4 single run: {timing['fraction_of_ceiling']:.2f} of the one-core ceiling "
           f"({timing['ceiling_steps_per_s']:.3g} steps/s; load {timing['load_1min']})")  # fmt: skip
+    print(f"rk4 single run: {scalar['fraction_of_ceiling']:.2f} ({scalar['fraction_range'][0]:.2f}–"
+          f"{scalar['fraction_range'][1]:.2f}) of the scalar ceiling, one run on one core "
+          f"({scalar['ceiling_steps_per_s']:.3g} steps/s; range {scalar['ceiling_range'][0]:.3g}–"
+          f"{scalar['ceiling_range'][1]:.3g})")  # fmt: skip
     result = {
         **timing,
+        "scalar_ceiling_steps_per_s": scalar["ceiling_steps_per_s"],
+        "scalar_ceiling_range": scalar["ceiling_range"],
+        "fraction_of_scalar_ceiling": scalar["fraction_of_ceiling"],
+        "fraction_of_scalar_range": scalar["fraction_range"],
+        "steps_per_s_beside_scalar": scalar["steps_per_s_range"],
         "ratio_vs_scipy": ratio,
         "rk4_steps_per_s": rk4.steps / t_rk4,
         "newmark_steps_per_s": nm.steps / t_nm,

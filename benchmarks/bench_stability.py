@@ -1,6 +1,8 @@
 """Benchmark: shooting plus Floquet multipliers at one speed, and the continuation of one branch over
 500–5000 rev/min. Run on demand: ``python benchmarks/bench_stability.py``. Targets (2-core machine, issue 13):
-shooting ≤ 3 ms, continuation ≤ 2 s. The last line is one JSON object."""
+shooting ≤ 3 ms, continuation ≤ 2 s. A shooting is one run: it is also timed against the scalar ceiling of
+bench_ceiling.py (``fraction_of_scalar_ceiling``; the transient's 3e4 plain steps at that ceiling are printed
+too). The last line is one JSON object."""
 
 from __future__ import annotations
 
@@ -14,7 +16,7 @@ import numpy as np
 import bearingsim as bs
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_ceiling import interleaved  # noqa: E402
+from bench_ceiling import interleaved, measure_scalar  # noqa: E402
 from bearingsim.stability import shoot
 from bearingsim.stability.continuation import continue_orbit
 
@@ -40,6 +42,13 @@ def main() -> dict:
     timing = interleaved(lambda: _timed(lambda: shoot(s), steps), 5, nsteps=500, t_start=0.15)  # 0–0.3 s
     print(f"shooting: {timing['steps_per_s']:.3g} step equivalents/s, {timing['fraction_of_ceiling']:.2f} of the "
           f"ceiling ({timing['ceiling_steps_per_s']:.3g}; load {timing['load_1min']})")  # fmt: skip
+    # One shooting is one run: against the scalar ceiling of the same scenario over its transient's times.
+    scalar = interleaved(lambda: _timed(lambda: shoot(s), steps), 5,
+                         sample=lambda: measure_scalar(s, 20000, 3, t_start=0.15)["ceiling_steps_per_s"])  # fmt: skip
+    print(f"shooting: {scalar['fraction_of_ceiling']:.2f} ({scalar['fraction_range'][0]:.2f}–"
+          f"{scalar['fraction_range'][1]:.2f}) of the scalar ceiling ({scalar['ceiling_steps_per_s']:.3g} steps/s); "
+          f"its 0.3 s transient alone at that ceiling: {1e3 * round(0.3 / 1e-5) / scalar['ceiling_steps_per_s']:.2f} "
+          f"ms")  # fmt: skip
     print(f"shooting + multipliers at 3300 rev/min, 13 µm: {shoot_ms:.1f} ms ({orbit.iterations} Newton iterations, "
           f"verdict {orbit.verdict}, |μ|max = {abs(orbit.multipliers[0]):.4f})")  # fmt: skip
     t0 = time.perf_counter()
@@ -47,7 +56,11 @@ def main() -> dict:
     cont = time.perf_counter() - t0
     print(f"continuation 500–5000 rev/min at 13 µm: {cont:.1f} s, {branch.rpm.size} points, "
           f"{len(branch.bifurcations)} bifurcations")  # fmt: skip
-    result = {**timing, "ratio_vs_scipy": None, "shoot_ms": shoot_ms, "continuation_s": cont, "points": int(branch.rpm.size),
+    result = {**timing, "ratio_vs_scipy": None, "shoot_ms": shoot_ms,
+              "scalar_ceiling_steps_per_s": scalar["ceiling_steps_per_s"], "scalar_ceiling_range": scalar["ceiling_range"],
+              "fraction_of_scalar_ceiling": scalar["fraction_of_ceiling"],
+              "fraction_of_scalar_range": scalar["fraction_range"],
+              "transient_ms_at_scalar_ceiling": 1e3 * round(0.3 / 1e-5) / scalar["ceiling_steps_per_s"], "continuation_s": cont, "points": int(branch.rpm.size),
               "rpm_max": float(np.max(branch.rpm))}  # fmt: skip
     print(json.dumps(result))
     return result
