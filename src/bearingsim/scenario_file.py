@@ -1,4 +1,6 @@
-"""Scenario files (TOML) with units written in the values: "5 um", "1750 rpm", or plain SI numbers.
+"""Scenario files (TOML) with units written in the values: "5 um", "1750 rpm", or plain SI numbers (not for
+``speed``: its SI unit is rad/s, so a bare number there is refused rather than read 9.55× too fast if meant
+in rev/min).
 
 Example::
 
@@ -102,10 +104,26 @@ def _velocity(value, name: str) -> float:
     return to_si(value, "length", name)
 
 
+def _bare_number(value) -> bool:
+    """Whether a file's value is a number without a unit (a TOML number, or a string that reads as one)."""
+    if isinstance(value, str):
+        try:
+            float(value.strip())
+        except ValueError:
+            return False
+        return True
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
 def scenario_from_dict(data: dict, where: str = "scenario") -> tuple[Scenario, SolverSettings]:
     """Build a Scenario and its SolverSettings from a parsed TOML document."""
     allowed = set(SCENARIO_KEYS) | set(TEXT_KEYS) | {"bearing", "material", "defects", "solver", "initial_state"}
     _check_keys(data, allowed, where)
+    if "speed" in data and _bare_number(data["speed"]):
+        # Every other key's SI unit is what a bare number is read in; a shaft's is rad/s, which nobody writes:
+        # 1750 meant as rev/min would run 9.55× too fast, silently. The file must say which unit it means.
+        raise InputError(f"speed = {short(data['speed'])} has no unit: write it with one, e.g. speed = "
+                         f"\"{data['speed']} rpm\" (or \"29.2 Hz\", \"183 rad/s\")")  # fmt: skip
     kw = {k: to_si(v, SCENARIO_KEYS[k], k) for k, v in data.items() if k in SCENARIO_KEYS}
     kw.update({k: data[k] for k in TEXT_KEYS if k in data})
     if "speed" in kw:  # the file speaks units ("1750 rpm", "29.5 Hz"); the Scenario takes rev/min
