@@ -5,6 +5,7 @@ import pytest
 from scipy.linalg import expm
 
 import bearingsim as bs
+from bearingsim.errors import ComputationError, InputError
 from bearingsim.stability import (IncommensurateForcingError, forcing_period, monodromy_linear, shoot,
                                   sorted_multipliers, verdict)  # fmt: skip
 from bearingsim.stability.chaos01 import zero_one_test
@@ -113,6 +114,31 @@ def test_lyapunov_sum_rule_on_the_bearing():
     exps, total, expected = lyapunov_spectrum(bs.Scenario(clearance=13e-6, rpm=3300), 0.3, 0.2)
     assert total == pytest.approx(expected, rel=1e-6)  # −2c/m = −666.7 1/s
     assert exps[0] < 0  # the period-2 orbit here is stable
+
+
+def test_lyapunov_interval_longer_than_the_average_is_refused_and_a_broken_sum_raises(monkeypatch):
+    s = bs.Scenario(rpm=1750, clearance=5e-6)
+    # interval 1 s over a 0.1 s average used to average over 1 s with no transient, and its sum came out
+    # −607.2 1/s against the trace −666.7, returned without a word.
+    with pytest.raises(InputError, match=r"interval = 1 s is longer than duration = 0.1 s"):
+        lyapunov_spectrum(s, duration=0.1, transient=0.1, interval=1.0)
+    # The same collapse of the tangent vectors over one 1-s interval, now within the average: an error.
+    with pytest.raises(ComputationError, match=r"sum to -607.* not the trace -666.667 1/s .*off by 8.9"):
+        lyapunov_spectrum(s, duration=1.0, transient=0.0, interval=1.0)
+    exps, total, trace = lyapunov_spectrum(s, duration=0.2, transient=0.1, interval=0.2)
+    assert total == pytest.approx(trace, rel=1e-6)
+
+
+@pytest.mark.parametrize("guess", [[np.nan, 0, 0, 0], [0.0, 0.0, 0.0], "x", [0, 0, np.inf, 0]])
+def test_shooting_refuses_a_guess_that_is_not_a_finite_state(guess):
+    # A NaN guess used to come back converged=False with NaN multipliers and the verdict "period doubling".
+    with pytest.raises(InputError, match=r"guess = .* must be 4 (finite )?numbers"):
+        shoot(bs.Scenario(clearance=13e-6, rpm=3300), guess=guess)
+
+
+def test_verdict_of_non_finite_multipliers_is_undetermined():
+    assert verdict(np.full(4, np.nan + 0j)) == "undetermined"
+    assert verdict(np.array([-1.2, 0.5, 0.1, 0.0], dtype=complex)) == "period doubling"
 
 
 def test_zero_one_test():

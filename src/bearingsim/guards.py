@@ -275,6 +275,10 @@ def check_lyapunov(s, duration, transient, dt, interval) -> tuple[float, float, 
     duration, transient = positive("duration", duration, "s"), nonnegative("transient", transient, "s")
     dt = positive("dt", dt, "s")
     interval = s.vc_period if interval is None else positive("interval", interval, "s")
+    if interval > duration:
+        raise InputError(f"interval = {interval:g} s is longer than duration = {duration:g} s: the exponents are "
+                         f"averaged over whole intervals between re-orthonormalisations; give interval ≤ duration "
+                         f"(default: one varying-compliance period, {s.vc_period:.3g} s)")  # fmt: skip
     check_model_range(s)
     h = interval / max(1, math.ceil(interval / dt))
     check_resolution(s, h)

@@ -21,9 +21,11 @@ def sorted_multipliers(monodromy: np.ndarray) -> np.ndarray:
 def verdict(multipliers: np.ndarray, tol: float = 1e-6) -> str:
     """Classify by the leading multiplier (largest modulus), the rules (a)–(d) of §5 after eq. (23): see the
     module docstring. "critical" means on
-    the unit circle within ``tol``."""
+    the unit circle within ``tol``; "undetermined": the multipliers are not finite (no monodromy)."""
     lead = multipliers[0]
     r = abs(lead)
+    if not np.isfinite(lead):  # no monodromy (the flow failed): no verdict, rather than the last rule's
+        return "undetermined"
     if r < 1 - tol:
         return "stable"
     if r <= 1 + tol:

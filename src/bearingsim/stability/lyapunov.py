@@ -7,9 +7,13 @@ import math
 import numpy as np
 
 from .. import guards
-from ..errors import IntegrationError
+from ..errors import ComputationError, IntegrationError
 from ..kernels import Problem
 from ..model import Scenario
+
+#: Largest relative difference allowed between the exponents' sum and the trace of A(t) [-] (see
+#: :func:`lyapunov_spectrum`).
+MAX_TRACE_ERROR = 0.01
 
 
 def lyapunov_from_flow(step, state0, interval: float, n_intervals: int, transient_intervals: int = 0, n: int = 4):
@@ -35,7 +39,8 @@ def lyapunov_from_flow(step, state0, interval: float, n_intervals: int, transien
 def lyapunov_spectrum(scenario: Scenario, duration: float = 1.0, transient: float = 0.5, dt: float = 1e-5,
                       interval: float | None = None):  # fmt: skip
     """The four Lyapunov exponents [1/s] of the bearing's motion, largest first, and their sum, which must
-    equal the trace of A(t): −2c/m (a free check).
+    equal the trace of A(t): −2c/m (a free check: a sum more than :data:`MAX_TRACE_ERROR` off it raises
+    ComputationError).
 
     Parameters
     ----------
@@ -60,5 +65,16 @@ def lyapunov_spectrum(scenario: Scenario, duration: float = 1.0, transient: floa
     n_av = max(1, int(round(duration / interval)))
     exps = lyapunov_from_flow(step, problem.initial_state, interval, n_av, n_tr, n=problem.n_state)
     if scenario.structure is not None:  # −tr(M⁻¹C) of eqs. (S2)–(S6)
-        return exps, float(exps.sum()), -scenario.structure.damping_trace(scenario.mass, scenario.damping)
-    return exps, float(exps.sum()), -2 * scenario.damping / scenario.mass
+        trace = -scenario.structure.damping_trace(scenario.mass, scenario.damping)
+    else:
+        trace = -2 * scenario.damping / scenario.mass
+    total = float(exps.sum())
+    # The sum equals the trace over every interval (Liouville), to the integration's accuracy: 3e-8–8e-8 of it
+    # at dt = 1e-5 in the cases measured. 1 % off means the tangent vectors lost their independence between
+    # re-orthonormalisations (a contraction beyond float64's range over one interval): the exponents are wrong.
+    if not abs(total - trace) <= MAX_TRACE_ERROR * abs(trace):
+        raise ComputationError(f"the Lyapunov exponents sum to {total:.6g} 1/s, not the trace {trace:.6g} 1/s of "
+                               f"A(t) (off by {abs(total - trace) / abs(trace):.2%}): the tangent vectors collapsed "
+                               f"between re-orthonormalisations {interval:g} s apart; give a shorter interval "
+                               f"(default: one varying-compliance period, {scenario.vc_period:.3g} s)")  # fmt: skip
+    return exps, total, trace

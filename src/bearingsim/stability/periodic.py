@@ -11,6 +11,7 @@ import numpy as np
 
 from .. import guards
 from ..errors import InputError, IntegrationError
+from ..guards import short
 from ..kernels import Problem, Status
 from ..model import Scenario
 from .floquet import sorted_multipliers, verdict
@@ -188,7 +189,7 @@ def shoot(
         # Only the final state is read: saved alone (every state of 0.3 s cost a third of the shooting's time).
         tr = simulate(scenario, periods * T, T / per_period, save_every=periods * per_period, t0=t0, check_step=False)
         guess = tr.full_state[-1]
-    U0 = np.asarray(guess, dtype=float).copy()
+    U0 = _guess(guess, p.n_state)
     U0, M, res, it, history, status, failed = _newton(p, U0, t0, h, steps, _scale(T, p.n_state), tol, max_iter)
     converged = res < tol
     mu = sorted_multipliers(M) if M is not None else np.full(p.n_state, np.nan + 0j)
@@ -199,6 +200,18 @@ def shoot(
         msg += f"; period from a {forcing.note}, ratio error {forcing.ratio_error:.2g}"
     M = np.full((p.n_state, p.n_state), np.nan) if M is None else M
     return PeriodicOrbit(scenario, U0, t0, T, n, M, mu, converged, res, it, steps, forcing, msg, history, status)
+
+
+def _guess(guess, n_state: int) -> np.ndarray:
+    """The initial state of the shooting as a float array of n_state finite values [m, m, m/s, m/s, …]."""
+    try:
+        U0 = np.array(guess, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise InputError(f"guess = {short(guess)} must be {n_state} numbers (the state at t0)") from None
+    if U0.size != n_state or not np.all(np.isfinite(U0)):
+        raise InputError(f"guess = {short(guess)} must be {n_state} finite numbers (the state at t0: x, y [m], "
+                         f"ẋ, ẏ [m/s]{', then the structural states' if n_state > 4 else ''})")  # fmt: skip
+    return U0
 
 
 def _residual(problem: Problem, U0, t0, h, steps, scale):
