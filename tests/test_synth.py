@@ -132,6 +132,16 @@ def test_bad_options_name_the_parameter():
         SynthOptions(snr_db=float("nan"))
     with pytest.raises(ValueError, match="direction"):
         SynthOptions(direction="z")
+    # Used to write a 1-sample record of RMS 0, and to overflow (OverflowError, ZeroDivisionError) in noise_std.
+    with pytest.raises(ValueError, match=r"duration = 0.0001 s at fs = 12000 Hz is 1 sample; a record needs at "
+                                         r"least 8 .* duration ≥ 0.000667 s"):
+        SynthOptions(duration=1e-4)
+    for snr in (1e6, -1e6, 301.0):
+        with pytest.raises(ValueError, match=r"snr = .* dB is outside \[-300, 300\] dB"):
+            SynthOptions(snr_db=snr)
+        with pytest.raises(ValueError, match=r"snr = .* dB is outside \[-300, 300\] dB"):
+            noise_std(np.sin(np.arange(100.0)), 12000.0, snr)
+    assert SynthOptions(snr_db=-300.0, duration=8 / 12000).n_samples == 8
 
 
 # --- datasets -------------------------------------------------------------------------------------------------

@@ -135,9 +135,18 @@ def _check_band(band, fs) -> tuple[float, float]:
     return lo, hi
 
 
+#: Largest |SNR| [dB]: float64 carries 2.2e-16 of a value (313 dB in power), so past ±300 dB the weaker of
+#: signal and noise is below the stronger's rounding (and 10^(SNR/10) overflows past 3083 dB).
+MAX_SNR_DB = 300.0
+
+
 def noise_std(signal: np.ndarray, fs: float, snr_db: float, band: tuple[float, float] | None = None) -> float:
-    """σ [unit of signal] of white Gaussian noise that gives ``snr_db`` [dB] in ``band`` (module docstring)."""
+    """σ [unit of signal] of white Gaussian noise that gives ``snr_db`` [dB] (within ±:data:`MAX_SNR_DB`) in
+    ``band`` (module docstring)."""
     require_finite("snr", snr_db, "dB")
+    if not -MAX_SNR_DB <= snr_db <= MAX_SNR_DB:
+        raise InputError(f"snr = {snr_db:g} dB is outside [-{MAX_SNR_DB:g}, {MAX_SNR_DB:g}] dB: beyond it one of signal "
+                         f"and noise is below the other's float64 rounding; for no noise give inf")  # fmt: skip
     lo, hi = (0.0, fs / 2) if band is None else _check_band(band, fs)
     p_signal = band_power(signal, fs, band)
     if p_signal == 0.0:

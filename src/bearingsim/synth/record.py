@@ -30,7 +30,7 @@ import numpy as np
 from .._validate import require_choice, require_positive
 from ..errors import InputError, IntegrationError
 from ..model import Scenario
-from .measurement import background_segment, filter_halfwidth, noise_std, to_rate
+from .measurement import MAX_SNR_DB, background_segment, filter_halfwidth, noise_std, to_rate
 
 #: Sensor paths: name → what the recorded signal is.
 SENSOR_PATHS = {
@@ -53,6 +53,10 @@ PAD_SAMPLES = 64
 MARGIN_RPM = 600.0
 
 
+#: Fewest samples of a record [-]: the shortest signal :mod:`bearingsim.analysis.spectrum` takes.
+MIN_RECORD_SAMPLES = 8
+
+
 @dataclass(frozen=True)
 class SynthOptions:
     """How a record is simulated and acquired (the physics is the :class:`~bearingsim.Scenario`).
@@ -62,9 +66,10 @@ class SynthOptions:
     fs : float
         Output sampling rate [Hz], e.g. 12000 or 48000; below half the simulated rate 1/dt.
     duration : float
-        Record length [s], > 0; the record holds round(duration·fs) samples.
+        Record length [s], > 0; the record holds round(duration·fs) samples, at least :data:`MIN_RECORD_SAMPLES`.
     snr_db : float
-        Signal-to-noise ratio of the added white noise [dB] (:mod:`.measurement`); ``inf`` adds none.
+        Signal-to-noise ratio of the added white noise [dB] (:mod:`.measurement`), within ±:data:`MAX_SNR_DB`;
+        ``inf`` adds none.
     seed : int
         Seed of the noise and the background offset [-], ≥ 0.
     transient : float
@@ -99,6 +104,14 @@ class SynthOptions:
         require_positive("duration", self.duration, "s")
         if not (isinstance(self.snr_db, (int, float)) and (math.isfinite(self.snr_db) or self.snr_db == math.inf)):
             raise InputError(f"snr = {self.snr_db!r} dB must be a finite number or inf (no noise)")
+        if math.isfinite(self.snr_db) and not -MAX_SNR_DB <= self.snr_db <= MAX_SNR_DB:
+            raise InputError(f"snr = {self.snr_db:g} dB is outside [-{MAX_SNR_DB:g}, {MAX_SNR_DB:g}] dB: beyond it one of "
+                             f"signal and noise is below the other's float64 rounding; for no noise give inf")  # fmt: skip
+        if self.n_samples < MIN_RECORD_SAMPLES:
+            raise InputError(f"duration = {self.duration:g} s at fs = {self.fs:g} Hz is {self.n_samples} sample"
+                             f"{'' if self.n_samples == 1 else 's'}; a "
+                             f"record needs at least {MIN_RECORD_SAMPLES} (the fewest a spectrum takes): duration ≥ "
+                             f"{MIN_RECORD_SAMPLES / self.fs:.3g} s")  # fmt: skip
         if not isinstance(self.seed, (int, np.integer)) or isinstance(self.seed, bool) or self.seed < 0:
             raise InputError(f"seed = {self.seed!r} must be an integer ≥ 0")
         if self.transient < 0:
