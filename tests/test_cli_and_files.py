@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import bearingsim as bs
-from bearingsim.cli import main
+from bearingsim.cli import build_parser, main
 from bearingsim.scenario_file import load_scenario, scenario_from_dict
 from bearingsim.units import to_si
 
@@ -68,6 +68,31 @@ def test_toml_speed_without_a_unit_is_refused(speed):
     with pytest.raises(ValueError, match=r"speed = .* has no unit: write it with one, e\.g\. speed = \".* rpm\""):
         scenario_from_dict({"speed": speed})
     assert scenario_from_dict({"speed": "183.26 rad/s"})[0].rpm == pytest.approx(1750.0, rel=1e-4)
+
+
+def test_cli_takes_values_that_start_with_a_minus_and_a_digit(capsys):
+    # argparse 3.11 took "-5um" for an option ("expected one argument"); only --clearance=-5um got through.
+    args = build_parser().parse_args(["simulate", "--clearance", "-5um", "--duration", "-.5s", "--dt", "-1e-5"])
+    assert (args.clearance, args.duration, args.dt) == ("-5um", "-.5s", "-1e-5")
+    assert main(["frequencies", "--rpm", "-1750"]) == 2
+    assert "rpm = -1750" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # a real unknown option is still one
+        build_parser().parse_args(["simulate", "--clearance", "-x"])
+
+
+def test_cli_stops_quietly_when_its_reader_goes_away(tmp_path):
+    # `bearingsim diagnose … --json | head -c 100` ended in a BrokenPipeError traceback.
+    import subprocess
+    import sys
+
+    code = ("import sys, bearingsim.cli as c\n"
+            "def func(args):\n    for _ in range(100000): print('x' * 100)\n"
+            "p = c.build_parser(); a = p.parse_args(['frequencies', '--rpm', '1750']); a.func = func\n"
+            "c.build_parser = lambda: type('P', (), {'parse_args': lambda self, argv: a})()\n"
+            "sys.exit(c.main([]))\n")  # fmt: skip
+    run = subprocess.run(f"{sys.executable} -c \"{code}\" | head -c 10", shell=True, capture_output=True, text=True)
+    assert run.stdout == "x" * 10
+    assert "Traceback" not in run.stderr and "BrokenPipe" not in run.stderr, run.stderr
 
 
 def test_cli_frequencies_json(capsys):

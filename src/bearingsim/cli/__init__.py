@@ -17,6 +17,8 @@ a failed computation exits 1; anything else is a bug and keeps its traceback.
 from __future__ import annotations
 
 import argparse
+import os
+import re
 import sys
 
 from . import dataset, measured, readings, reproduction, single, stability, sweeps, synth
@@ -26,7 +28,14 @@ GROUPS = (single, sweeps, stability, reproduction, readings, measured, synth, da
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with its errors as one line (the usage is one ``--help`` away)."""
+    """argparse with its errors as one line (the usage is one ``--help`` away), and values that start with a
+    minus and a digit taken as values: ``--clearance -5um`` (a preload) and ``--duration -1s`` (then refused by
+    its own check) used to stop at "expected one argument", only ``--clearance=-5um`` getting through.
+    (Python 3.11's argparse knows only plain negative numbers; 3.13's rule is this one.)"""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")  # no option of ours starts with -<digit>
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
@@ -61,6 +70,15 @@ def main(argv=None) -> int:
         msg = e.args[0] if isinstance(e, KeyError) and e.args else str(e)
         print(f"bearingsim {args.command}: error: {msg}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # The reader of the output went away (`bearingsim diagnose … --json | head`): stop quietly, as Unix
+        # tools do, with stdout sent to devnull so that Python's flush at exit does not raise again (the
+        # recipe of Python's signal documentation).
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):  # a stdout without a file descriptor (captured): nothing to redirect
+            pass
+        return 1
 
 
 if __name__ == "__main__":
