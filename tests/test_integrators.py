@@ -161,6 +161,9 @@ def test_newton_failure_is_reported():
         (dict(dt=0.0), "dt = 0.0 s must be a finite number > 0"),
         (dict(method="euler"), "method = 'euler' is not one of"),
         (dict(save_every=0), "save_every"),
+        # Options a method does not take: used to be Python's "RK4() takes no arguments".
+        (dict(tolerance=1), "method 'rk4' does not take tolerance; it takes: no options"),
+        (dict(method="newmark", foo=2), "method 'newmark' does not take foo; it takes: newton_tol, max_newton"),
     ],
 )
 def test_bad_run_arguments(kwargs, message):

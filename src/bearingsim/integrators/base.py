@@ -6,6 +6,7 @@ As in scipy's ``_ivp``, a base class does the bookkeeping and subclasses write o
 
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import dataclass, field
 
@@ -105,7 +106,19 @@ def get_solver(method: str | Solver | type[Solver], **options) -> Solver:
             raise InputError("options cannot be given together with a solver instance")
         return method
     if isinstance(method, type) and issubclass(method, Solver):
-        return method(**options)
+        return _construct(method, options)
     if method not in METHODS:
         raise InputError(f"method = {method!r} is not one of: {', '.join(map(repr, METHODS))}")
-    return METHODS[method](**options)
+    return _construct(METHODS[method], options)
+
+
+def _construct(cls: type[Solver], options: dict) -> Solver:
+    """``cls(**options)``, an option it does not take refused by name (not as Python's TypeError)."""
+    params = inspect.signature(cls).parameters
+    if not any(p.kind is p.VAR_KEYWORD for p in params.values()):
+        unknown = sorted(set(options) - set(params))
+        if unknown:
+            takes = ", ".join(params) or "no options"
+            raise InputError(f"method {getattr(cls, 'name', cls.__name__)!r} does not take {', '.join(unknown)}; "
+                             f"it takes: {takes}")  # fmt: skip
+    return cls(**options)
