@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-
 from . import guards
 from .errors import InputError
 from .integrators import get_solver
@@ -85,15 +83,13 @@ def _trajectory(raw, scenario: Scenario, method: str, dt: float, save_every: int
     """The Trajectory of a solver's RawSolution, with its Status and a message that says how it ended."""
     note = f"{raw.extra.get('events', 0)} defect window events"
     message = note if raw.status.ok else f"{raw.status.message} at t = {raw.fail_time:.6g} s; {note}"
-    # The compiled solvers' U is Fortran-ordered (Problem.integrate): its columns are contiguous and taken as
-    # they are; another solver's is copied in one transposing pass (four strided column copies: 2.5× as long).
-    cols = np.ascontiguousarray(raw.U[:, :4].T)
+    cols = raw.U[:, :4].T.copy()  # one transposing pass (four strided column copies took 2.5× as long)
     return Trajectory(
         t=raw.t, x=cols[0], y=cols[1], vx=cols[2], vy=cols[3],
         scenario=scenario, method=method, dt=float(dt), save_every=save_every, steps=raw.steps,
         substeps=raw.substeps, nfev=raw.nfev, newton_iterations=raw.newton_iterations, njev=raw.njev,
         status=raw.status, message=message, failure_time=raw.fail_time, wall_s=wall,
-        structure=np.ascontiguousarray(raw.U[:, 4:]) if raw.U.shape[1] > 4 else None,
+        structure=raw.U[:, 4:].copy() if raw.U.shape[1] > 4 else None,
     )  # fmt: skip
 
 

@@ -170,11 +170,7 @@ class Problem:
         if self.profiled and method != "rk4":
             raise InputError(f"method = {method!r} does not support a speed profile; use 'rk4'")
         n_out = (nsteps - save_from) // save_every + 1  # the states after steps save_from, save_from + every, …
-        out_t = np.full(max(n_out, 0), np.nan)
-        # (n, n_state) in Fortran order, each state a contiguous row of the (n_state, n) array underneath: a
-        # Trajectory takes its x, y, ẋ, ẏ as views of those rows instead of a transposing copy (3 % of a 1 s
-        # `simulate`, median of 31 alternating pairs, and half its memory); the kernel writes the same numbers.
-        out_U = np.empty((self.n_state, max(n_out, 0))).T
+        out_t, out_U = np.full(max(n_out, 0), np.nan), np.empty((max(n_out, 0), self.n_state))
         counters = np.zeros(N_COUNTERS, dtype=np.int64)
         U0 = self.initial_state if U0 is None else np.asarray(U0, dtype=float)
         if U0.shape != (self.n_state,):
