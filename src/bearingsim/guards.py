@@ -239,8 +239,14 @@ def check_memory(nbytes: float, what: str, hint: str) -> None:
 
 def check_run(s, duration: float, dt: float, nsteps: int, save_every: int, solver, check_step: bool) -> None:
     """Everything :func:`bearingsim.simulate` checks before a run: speed, resolution, the method's step bound,
-    steps and memory."""
+    steps and memory, and an initial displacement inside the runaway limit."""
     check_model_range(s)
+    limit = solver.max_displacement
+    for name, value in zip(("x", "y"), s.initial_state[:2]):
+        if not abs(value) < limit:
+            raise InputError(f"initial_state {name} = {value:g} m is not inside the runaway limit ±{limit:g} m "
+                             f"(|x|, |y|): the run would stop at its first step; start near the bearing's centre "
+                             f"(the default is (1e-6, 1e-6, 0, 0))")  # fmt: skip
     if check_step:
         solver.check_step(s, dt)
         check_resolution(s, dt)

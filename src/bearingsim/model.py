@@ -25,6 +25,12 @@ from .speed_profile import SpeedProfile
 RPM = 2 * math.pi / 60  # rad/s per rev/min
 
 
+#: Largest |clearance| [m]: half the runaway limit of a run (``Options.max_displacement``, 1 mm), so a rotor that
+#: crosses its clearance is still told from a runaway (at 0.99 mm every run stopped as "ran away", with the
+#: advice of a smaller dt); rolling bearings' radial clearances are tens to a few hundred micrometres.
+MAX_CLEARANCE = 0.5e-3
+
+
 @dataclass(frozen=True)
 class Scenario:
     """One bearing–rotor case: the physics and the initial state (paper §3, §6).
@@ -36,7 +42,8 @@ class Scenario:
     rpm : float
         Shaft speed [rev/min], > 0; default 1750. The angular speed is :attr:`omega` [rad/s].
     clearance : float
-        Radial internal clearance γ [m]; negative values are a preload. Default 0: §6.2 of the paper
+        Radial internal clearance γ [m], within ±:data:`MAX_CLEARANCE` (0.5 mm); negative values are a preload.
+        Default 0: §6.2 of the paper
         states none, and γ = 0 reproduces its normal-bearing line (1.23 vs 1.36 µm/s at 104.56 Hz).
     mass : float
         Mass of the inner race and rotor m [kg], > 0.
@@ -111,8 +118,8 @@ class Scenario:
         object.__setattr__(self, "initial_state", tuple(float(v) for v in self.initial_state))
         require_positive("rpm", self.rpm, "rev/min")
         require_finite("clearance", self.clearance, "m")
-        if abs(self.clearance) > 1e-3:
-            raise InputError(f"clearance = {self.clearance!r} m is outside the valid range [−1 mm, 1 mm]; "
+        if abs(self.clearance) > MAX_CLEARANCE:
+            raise InputError(f"clearance = {self.clearance!r} m is outside the valid range [−0.5 mm, 0.5 mm]; "
                              "give it in metres (5e-6 for 5 µm)")
         require_positive("mass", self.mass, "kg")
         require_nonnegative("damping", self.damping, "N s/m")

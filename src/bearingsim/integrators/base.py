@@ -42,6 +42,9 @@ class Solver:
     order: int = 0
     #: Largest ω_max·dt [-] for which the method is stable (or resolves the fastest mode).
     stability_limit: float = math.inf
+    #: Largest (c/m)·dt [-] for which the method is stable on the damping's real eigenvalue −c/m (the fast one
+    #: when the damping is large).
+    damping_limit: float = math.inf
     #: Tolerances and limits (the displacement limit of a runaway, Newton's tolerance and iteration limit).
     options: Options = DEFAULT_OPTIONS
     #: True where the compiled batch driver can run the method (sweeps).
@@ -61,6 +64,13 @@ class Solver:
                 f"dt = {dt:g} s is too large for the contact stiffness: ω_max·dt = {ratio:.3g} exceeds the "
                 f"{self.name} limit {self.stability_limit:.3g} (ω_max ≈ {w:.4g} rad/s); "
                 f"use dt ≤ {self.stability_limit / w:.3g} s"
+            )
+        rate = scenario.damping / scenario.mass
+        if rate * dt > self.damping_limit:
+            raise StepTooLargeError(
+                f"dt = {dt:g} s is too large for the damping: (c/m)·dt = {rate * dt:.3g} exceeds the {self.name} "
+                f"limit {self.damping_limit:.4g} on the real axis (damping = {scenario.damping:g} N s/m, c/m = "
+                f"{rate:.4g} 1/s); use dt ≤ {self.damping_limit / rate:.3g} s, or method='newmark'"
             )
         return ratio
 

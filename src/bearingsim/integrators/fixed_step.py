@@ -40,12 +40,15 @@ class FixedStepSolver(Solver):
 class RK4(FixedStepSolver):
     """Classical fixed-step Runge–Kutta of order 4, compiled, with the step split at defect entry/exit times.
 
-    Its stability interval on the imaginary axis is |ω·dt| ≤ 2√2.
+    Its stability interval on the imaginary axis is |ω·dt| ≤ 2√2, on the real axis (c/m)·dt ≤ 2.785.
     """
 
     name = "rk4"
     order = 4
     stability_limit = 2 * math.sqrt(2)
+    #: Classical RK4's stability interval on the negative real axis: |1 + z + z²/2 + z³/6 + z⁴/24| ≤ 1 for
+    #: z ∈ [−2.7853, 0] (its root, rounded inwards).
+    damping_limit = 2.785
 
 
 @register
