@@ -95,6 +95,16 @@ def test_cli_stops_quietly_when_its_reader_goes_away(tmp_path):
     assert "Traceback" not in run.stderr and "BrokenPipe" not in run.stderr, run.stderr
 
 
+@pytest.mark.parametrize("rpm", ["1750", "1750rpm", "1750 rev/min", "29.1666666666666667 Hz"])
+def test_cli_rpm_takes_a_unit_as_the_scenario_file_does(rpm, capsys):
+    # "1750rpm" was refused by --rpm (type=float) while a scenario file takes "1750 rpm".
+    assert main(["frequencies", "--rpm", rpm, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["rpm"] == pytest.approx(1750.0, rel=1e-12)
+    with pytest.raises(SystemExit) as stop:
+        main(["frequencies", "--rpm", "17x50"])
+    assert stop.value.code == 2 and "a plain number is rev/min" in capsys.readouterr().err
+
+
 def test_cli_frequencies_json(capsys):
     assert main(["frequencies", "--bearing", "6205", "--rpm", "1750", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -145,6 +145,16 @@ def test_refusals_and_validation():
         SpeedProfile("sine", amplitude=0.9, frequency=1.0)
     with pytest.raises(InputError, match="not both"):
         parse_profile(rpm_end=2000.0, ramp=1.0, fluctuation=2.0)
+    # The flags' own names and units (these said "ramp = None s …", "amplitude = 2.0 … outside (0, 0.5]").
+    with pytest.raises(InputError, match=r"^--rpm-end needs --ramp \(its duration"):
+        parse_profile(rpm_end=3000.0)
+    with pytest.raises(InputError, match=r"^--ramp needs --rpm-end"):
+        parse_profile(ramp=1.0)
+    with pytest.raises(InputError, match=r"^--fluctuation = 200 % is outside \(0, 50\] % of --rpm"):
+        parse_profile(fluctuation=200.0, fluctuation_hz=5.0)
+    with pytest.raises(InputError, match=r"go together: give both"):
+        parse_profile(fluctuation=2.0)
+    assert parse_profile(fluctuation=50.0, fluctuation_hz=5.0).amplitude == 0.5
     assert Scenario.from_dict(s.to_dict()) == s
     assert "speed_profile" not in Scenario().to_dict()  # a constant speed hashes as before (synth seeds)
     assert math.isclose(RAMP.ratio([1.0], 1750.0)[0], 1.4)

@@ -99,11 +99,19 @@ def parse_profile(rpm_end=None, ramp=None, fluctuation=None, fluctuation_hz=None
     """The profile the CLI's ``--rpm-end``/``--ramp`` or ``--fluctuation``/``--fluctuation-hz`` give (None:
     constant speed). ``fluctuation`` in percent [%]."""
     if rpm_end is not None or ramp is not None:
-        if fluctuation is not None:
+        if fluctuation is not None or fluctuation_hz is not None:
             raise InputError("give either a ramp (--rpm-end, --ramp) or a fluctuation (--fluctuation), not both")
+        if rpm_end is None or ramp is None:
+            given, missing = ("--rpm-end", "--ramp (its duration, e.g. --ramp 2s)") if ramp is None else \
+                ("--ramp", "--rpm-end (the speed it ramps to [rev/min])")
+            raise InputError(f"{given} needs {missing}")
         return SpeedProfile("ramp", rpm_end=rpm_end, ramp=ramp)
     if fluctuation is not None or fluctuation_hz is not None:
-        return SpeedProfile("sine", amplitude=(fluctuation or 0.0) / 100.0, frequency=fluctuation_hz or 0.0)
+        if fluctuation is None or fluctuation_hz is None:
+            raise InputError("--fluctuation [%] and --fluctuation-hz [Hz] go together: give both")
+        if not 0.0 < fluctuation <= 50.0:  # SpeedProfile's (0, 0.5] as the flag's percentage
+            raise InputError(f"--fluctuation = {fluctuation:g} % is outside (0, 50] % of --rpm")
+        return SpeedProfile("sine", amplitude=fluctuation / 100.0, frequency=fluctuation_hz)
     return None
 
 

@@ -27,11 +27,29 @@ def add_json_flag(p) -> None:
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
 
 
+def rpm_value(text: str) -> float:
+    """An argparse type: a shaft speed [rev/min] from "1750" (rev/min), or with a unit ("1750 rpm", "29.2 Hz")."""
+    import argparse
+
+    from bearingsim.errors import InputError
+    from bearingsim.model import RPM
+    from bearingsim.units import to_si
+
+    try:
+        return float(text)
+    except ValueError:
+        pass
+    try:
+        return to_si(text, "speed", "--rpm") / RPM
+    except InputError as e:
+        raise argparse.ArgumentTypeError(f"{e}; a plain number is rev/min") from None
+
+
 def add_scenario_flags(p, rpm: bool = True) -> None:
     """The positional scenario file and the flags that override it (``--rpm``, ``--clearance``, ``--defect``)."""
     p.add_argument("scenario", nargs="?", help="scenario file (TOML); flags override it")
     if rpm:
-        p.add_argument("--rpm", type=float, help="shaft speed [rev/min]")
+        p.add_argument("--rpm", type=rpm_value, help="shaft speed [rev/min], or with a unit: 1750rpm, 29.2Hz")
     p.add_argument("--clearance", help="radial clearance with a unit, e.g. 5um (plain numbers are metres)")
     p.add_argument("--defect", choices=DEFECT_CHOICES, help="replace the defects by one 7 mil defect")
 
@@ -72,7 +90,7 @@ def apply_reading(scenario, args):
 
 def add_profile_flags(p) -> None:
     """The speed-profile flags of ``simulate`` and ``synth`` (:mod:`bearingsim.speed_profile`)."""
-    p.add_argument("--rpm-end", type=float, help="ramp the speed linearly from --rpm to this [rev/min] over --ramp "
+    p.add_argument("--rpm-end", type=rpm_value, help="ramp the speed linearly from --rpm to this [rev/min] over --ramp "
                    "(run-up or coast-down), then hold it")
     p.add_argument("--ramp", help="duration of the ramp, e.g. 2s (plain numbers are seconds)")
     p.add_argument("--fluctuation", type=float, help="slow speed fluctuation: ± this percentage of --rpm [%%], "

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ._common import (
     add_command, add_json_flag, add_profile_flags, add_reading_flag, add_scenario_flags, apply_flags, emit_json,
-    load_base, prepare_out_dir, quantity, staged_outputs, with_profile,
+    load_base, prepare_out_dir, quantity, rpm_value, staged_outputs, with_profile,
 )  # fmt: skip
 
 
@@ -85,7 +85,8 @@ def cmd_simulate(args) -> int:
 def add_parsers(sub) -> None:
     p = add_command(sub, "frequencies", cmd_frequencies)
     p.add_argument("--bearing", default="6205", help="catalogue bearing (6205, 6203); default 6205")
-    p.add_argument("--rpm", type=float, default=1750.0, help="shaft speed [rev/min]; default 1750")
+    p.add_argument("--rpm", type=rpm_value, default=1750.0, help="shaft speed [rev/min] (or 1750rpm, 29.2Hz); "
+                   "default 1750")
     add_json_flag(p)
 
     p = add_command(sub, "stiffness", cmd_stiffness)
