@@ -130,6 +130,15 @@ def test_summary_keys_and_units(normal_run):
     assert 0 < s["peak_to_peak_y_m"] < 1e-6
 
 
+def test_save_refuses_a_name_that_is_not_netcdf(tmp_path):
+    tr = bs.simulate(bs.Scenario(), 0.01, 1e-5)
+    for name in ("run.csv", "run.zarr", "run"):
+        with pytest.raises(ValueError, match=r"Trajectory.save writes NetCDF, so the name must end in .nc or .nc4"):
+            tr.save(tmp_path / name)
+    assert not any(tmp_path.iterdir())
+    assert bs.Trajectory.load(tr.save(tmp_path / "run.NC")).y.size == tr.y.size
+
+
 def test_save_and_load_round_trip(tmp_path):
     s = bs.Scenario(clearance=5e-6, defects=(bs.Defect("inner", position=0.3),), coupling="global")
     tr = bs.simulate(s, 0.05, 1e-5, method="newmark", ball_forces=True)

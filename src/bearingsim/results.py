@@ -21,6 +21,10 @@ QUANTITIES = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^2"}
 COMPONENTS = ("x", "y")
 
 
+#: The file names :meth:`Trajectory.save` writes (NetCDF) [-].
+NETCDF_SUFFIXES = (".nc", ".nc4", ".cdf")
+
+
 @dataclass(frozen=True)
 class Trajectory:
     """A simulated response.
@@ -274,7 +278,13 @@ class Trajectory:
         written to a temporary file and renamed, so ``path`` is never left half-written."""
         import os
 
+        from .errors import InputError
+
         path = Path(path)
+        if path.suffix.lower() not in NETCDF_SUFFIXES:
+            # It used to write NetCDF under any name: a "run.csv" that no CSV reader opens.
+            raise InputError(f"path = {str(path)!r}: Trajectory.save writes NetCDF, so the name must end in "
+                             f"{' or '.join(NETCDF_SUFFIXES)}; for a table use to_xarray().to_dataframe()")  # fmt: skip
         ds = self.to_xarray()
         ds.attrs["data_sha256"] = _data_digest(ds)
         tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
