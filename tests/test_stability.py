@@ -223,6 +223,10 @@ def test_branch_round_trip(branches, tmp_path):
     np.testing.assert_array_equal(back.rpm, b.rpm)
     assert back.bifurcations == b.bifurcations and back.scenario == b.scenario
     assert [iv[2] for iv in stability_intervals(b)][:2] == [True, False]
+    # The table says whose multiplier it prints (it printed −2.18 beside a period doubling, as if at it).
+    lines = b.table().splitlines()
+    assert len(lines) == len(b.bifurcations) and all(ln.endswith(("at the bracketing point",
+                                                                 "at the turning point")) for ln in lines)  # fmt: skip
 
 
 def test_cli_floquet_json(capsys):

@@ -63,11 +63,14 @@ class Branch:
         )
 
     def table(self) -> str:
-        """The bifurcations located along the branch, one line each: speed [rev/min], type, multiplier."""
+        """The bifurcations located along the branch, one line each: speed [rev/min], type, and the leading
+        multiplier of the bracketing point that crossed (the crossing itself is on the unit circle: −1 for a
+        period doubling, +1 for a fold)."""
         lines = []
         for b in self.bifurcations:
             m = complex(*b["multiplier"])
-            lines.append(f"  {b['rpm']:8.1f} rev/min  {b['type']:16s} μ = {m.real:+.4f} {m.imag:+.4f}i")
+            where = "at the turning point" if b.get("turning_point") else "at the bracketing point"
+            lines.append(f"  {b['rpm']:8.1f} rev/min  {b['type']:16s} μ = {m.real:+.4f} {m.imag:+.4f}i {where}")
         return "\n".join(lines)
 
     def save(self, path):
