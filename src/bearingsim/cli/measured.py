@@ -18,6 +18,8 @@ def _print_validation(rows) -> None:
               f"{100 * r['measured_error']:6.2f} {r['measured_snr']:6.1f} {r['simulated_hz']:8.2f} "
               f"{100 * r['simulated_error']:7.3f}   {r['paper_model_hz_at_1750']:.2f} / "
               f"{r['paper_experiment_hz_at_1750']:.2f} Hz")  # fmt: skip
+        for note in r.get("notes") or ():
+            print(f"       note: {note}")
     print("measured: envelope spectrum (kurtogram band) for faults, wavelet-denoised spectrum for normal; "
           "SNR = line over the local median")
 
@@ -25,7 +27,8 @@ def _print_validation(rows) -> None:
 def cmd_validate(args) -> int:
     """Compare the model with the CWRU measurements (paper §6.2): for each record the theoretical frequency at
     its measured speed, the line found in the measurement and in the simulation, and their errors; a figure per
-    record (measured and simulated spectra side by side)."""
+    record (measured and simulated spectra side by side). A record that is missing, unreadable or another
+    official record by its SHA-256 is skipped with a message; the command exits 1 only when none is left."""
     from ._common import prepare_out_dir
 
     if args.out:
@@ -54,9 +57,10 @@ def cmd_validate(args) -> int:
             plot_validation(rc).savefig(out / f"validate_{rc.record}.png", dpi=110)
         (out / "validation.json").write_text(json.dumps(rows, indent=2) + "\n")
     if args.json:
-        return emit_json(rows)
-    _print_validation(rows)
-    return 0
+        emit_json(rows)
+    else:
+        _print_validation(rows)
+    return 1 if failures and not rows else 0  # as sweeps: 1 only when nothing could be compared
 
 
 def _attach_features(rows, data_dir) -> None:
@@ -99,33 +103,62 @@ def _options(args) -> dict:
             "unit_scale": args.unit_scale, "bearing": args.bearing}  # fmt: skip
 
 
+def _check_csv(target) -> None:
+    """--csv checked before anything is computed (its folder is created when it is written)."""
+    from ._common import prepare_out_file
+
+    if target is None or target == "-":
+        return
+    try:
+        prepare_out_file(target, "--csv")
+    except InputError as e:
+        raise InputError(f"{e}; give --csv a file in a folder you can write, or '-' for stdout") from None
+
+
 def _write_csv(rows, target) -> None:
     import csv
     import sys
 
     from bearingsim.validation.batch import COLUMNS
 
-    f = sys.stdout if target == "-" else open(target, "w", newline="")
-    try:
+    from ._common import atomic_output
+
+    def write(f):
         w = csv.DictWriter(f, COLUMNS, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    finally:
-        if f is not sys.stdout:
-            f.close()
+
+    if target == "-":
+        return write(sys.stdout)
+    try:
+        with atomic_output(target) as tmp, open(tmp, "w", newline="") as f:
+            write(f)
+    except OSError as e:
+        raise InputError(f"--csv = {target!r}: cannot write it ({e.strerror or e}); give a file in a folder you "
+                         "can write, or '-' for stdout") from None  # fmt: skip
 
 
 def cmd_diagnose(args) -> int:
     """Which condition measured records show: normal, inner race, outer race, ball, or uncertain, with a
     confidence and the evidence (slip-consistent fault combs in squared envelope spectra, each tested against
     a Gaussian background at a family-wise false-alarm rate of 0.1 %). Files or folders; several are
-    diagnosed in parallel, one row each (--json, --csv)."""
+    diagnosed in parallel, one row each (--json, --csv). A folder gives its .mat, .npy and .wav files and
+    the text files (.csv, .tsv, .txt, .dat, .asc) with a line of numbers in their first 50 lines; tables of
+    words, such as the official records.csv, are skipped with a message. When some records cannot be
+    diagnosed the others are reported with a row saying why; the command exits 1 only when none could be (as
+    a sweep whose runs all failed)."""
     import sys
 
-    from bearingsim.validation.batch import diagnose_file, diagnose_files, expand
+    from bearingsim.validation.batch import check_workers, diagnose_file, diagnose_files, expand
 
     options = _options(args)
-    paths = expand(args.files)
+    check_workers(args.workers, "--workers")
+    _check_csv(args.csv)
+    skipped = []
+    paths = expand(args.files, skipped)
+    for p in skipped:
+        print(f"{p}: skipped: not a record (a text file without a line of numbers in its first 50 lines)",
+              file=sys.stderr)  # fmt: skip
     if not paths:
         raise InputError(f"no readable records in {' '.join(args.files)} (.mat, .npy, .wav, .csv, .tsv, .txt, …)")
     if len(paths) == 1 and not Path(args.files[0]).is_dir():
@@ -182,7 +215,9 @@ def add_parsers(sub) -> None:
     add_json_flag(p)
 
     p = add_command(sub, "diagnose", cmd_diagnose)
-    p.add_argument("files", nargs="+", help="records or folders: .mat (CWRU or any), .npy, .wav, delimited text")
+    p.add_argument("files", nargs="+", help="records or folders: .mat (CWRU or any), .npy, .wav, delimited text; "
+                   "in a folder, text files without a line of numbers in their first 50 lines (records.csv) are "
+                   "skipped")
     p.add_argument("--bearing", help="catalogue name or a TOML file with a [bearing] table; default the CWRU "
                    "bearing of the channel (DE 6205, FE 6203), else 6205")
     p.add_argument("--rpm", help="shaft speed [rev/min] (overrides the file's), or 'auto' to estimate it; "
@@ -194,7 +229,7 @@ def add_parsers(sub) -> None:
                    "NPY/WAV/text: a 0-based column or a header name")
     p.add_argument("--unit-scale", type=float, default=1.0, help="factor to m/s² (9.80665 for g; CWRU is converted)")
     p.add_argument("--csv", help="write one row per record to this file ('-': stdout)")
-    p.add_argument("--workers", type=int, help="processes for several records; default the CPUs available")
+    p.add_argument("--workers", type=int, help="processes for several records (≥ 1); default the CPUs available")
     add_json_flag(p)
 
     p = add_command(sub, "data", cmd_data)

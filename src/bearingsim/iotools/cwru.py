@@ -97,10 +97,38 @@ class MeasuredSignal:
     fs_source: str = ""
     notes: tuple[str, ...] = field(default=())
 
+    def __post_init__(self):
+        # The readers' own checks, so a signal built by hand is as sound as one read from a file.
+        from .signals import _rpm, check_rate, check_samples
+
+        object.__setattr__(self, "data", check_samples(self.data, f"data of {self.source}" if self.source else "data"))
+        object.__setattr__(self, "fs", check_rate(self.fs))
+        object.__setattr__(self, "rpm", _rpm(self.rpm))
+
     @property
     def duration(self) -> float:
         """Length [s]."""
         return self.data.size / self.fs
+
+
+def speed_note(rpm: float, signal: MeasuredSignal) -> str | None:
+    """A note when a given speed ``rpm`` [rev/min] contradicts ``signal``'s own (its file's header or the
+    official table's nominal speed), else None.
+
+    Rule: they contradict when they differ by more than one spectral bin at the shaft rate, 60/T rev/min for
+    a record of T seconds (5.9 rev/min for CWRU's 10 s records). Closer speeds cannot be told apart in the
+    record itself (the speed estimator's uncertainty floor is that bin, ``analysis/speed.py``); CWRU's header
+    speeds lie within 2 rev/min of the table's nominal ones, so a nominal speed typed for a header is no
+    contradiction."""
+    if signal.rpm is None or signal.rpm_source not in ("header", "nominal"):
+        return None
+    tolerance = 60.0 / signal.duration
+    if abs(float(rpm) - signal.rpm) <= tolerance:
+        return None
+    own = ("the file's header says" if signal.rpm_source == "header" else
+           f"the official table's nominal speed of record {signal.record} is")  # fmt: skip
+    return (f"rpm = {float(rpm):g} rev/min given; {own} {signal.rpm:g} rev/min (they differ by more than "
+            f"{tolerance:.2g} rev/min, one spectral bin at the shaft rate): check --rpm")  # fmt: skip
 
 
 def resolve_data_dir(data_dir: str | Path | None = None) -> Path:

@@ -12,7 +12,7 @@ import numpy as np
 
 from .._validate import require_positive
 from ..errors import DataError
-from .cwru import MeasuredSignal, load_mat, read_cwru
+from .cwru import MeasuredSignal, load_mat, read_cwru, speed_note
 
 MIN_SAMPLES = 1000
 #: Highest sampling rate accepted [Hz]: above any vibration accelerometer's (a typed extra digit, or kHz for Hz).
@@ -33,8 +33,16 @@ def check_rate(fs, name: str = "fs") -> float:
 
 
 def check_samples(data: np.ndarray, where: str) -> np.ndarray:
-    """A 1-D float signal of at least MIN_SAMPLES finite, not all equal samples, else a DataError."""
-    data = np.asarray(data, dtype=float).ravel()
+    """A 1-D float signal of at least MIN_SAMPLES finite, not all equal samples, else a DataError. One
+    channel: a column or row (n × 1, 1 × n) is taken as it is, a table of several channels is refused."""
+    try:
+        data = np.asarray(data, dtype=float)
+    except (TypeError, ValueError):
+        raise DataError(f"{where}: {type(data).__name__} is not an array of numbers") from None
+    if sum(1 for d in data.shape if d > 1) > 1:
+        raise DataError(f"{where}: array of shape {data.shape} holds several channels; give one (a 1-D array), "
+                        "e.g. data[:, 0]")  # fmt: skip
+    data = data.ravel()
     if data.size < MIN_SAMPLES:
         raise DataError(f"{where}: {data.size} samples is too short for a spectrum (at least {MIN_SAMPLES})")
     bad = ~np.isfinite(data)
@@ -77,20 +85,10 @@ def read_text(path: Path, channel=None) -> tuple[np.ndarray, float | None]:
             head = [next(f, "") for _ in range(50)]
     except OSError as e:
         raise DataError(f"{path}: cannot read ({e.strerror})") from None
-    lines = [ln for ln in head if ln.strip() and not ln.lstrip().startswith("#")]
-    if not lines:
+    layout = _layout(head)
+    if layout is None:
         raise DataError(f"{path}: no data lines")
-    delim = next((d for d in (",", "\t", ";") if d in lines[-1]), None)
-    split = (lambda s: s.split(delim)) if delim else str.split
-    skip, names = 0, None
-    for i, ln in enumerate(head):
-        if not ln.strip() or ln.lstrip().startswith("#"):
-            continue
-        try:
-            [float(v) for v in split(ln.strip()) if v.strip()]
-            break
-        except ValueError:
-            skip, names = i + 1, [v.strip().strip('"') for v in split(ln.strip())]
+    delim, skip, names, _ = layout
     try:
         a = np.loadtxt(path, delimiter=delim, skiprows=skip, ndmin=2, comments="#")
     except ValueError as e:
@@ -101,6 +99,45 @@ def read_text(path: Path, channel=None) -> tuple[np.ndarray, float | None]:
         if np.all(step > 0) and np.ptp(step) <= 1e-3 * np.median(step):
             rate, channel = 1.0 / float(np.median(step)), 1 if channel is None else channel
     return _column(a, channel, str(path), names), rate
+
+
+def _layout(head: list[str]) -> tuple[str | None, int, list[str] | None, bool] | None:
+    """How :func:`read_text` reads the first lines ``head`` of a text file: (delimiter, header lines to skip,
+    the last header line's names, whether a line of numbers follows); None without a data line."""
+    lines = [ln for ln in head if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines:
+        return None
+    delim = next((d for d in (",", "\t", ";") if d in lines[-1]), None)
+    split = (lambda s: s.split(delim)) if delim else str.split
+    skip, names = 0, None
+    for i, ln in enumerate(head):
+        if not ln.strip() or ln.lstrip().startswith("#"):
+            continue
+        try:
+            [float(v) for v in split(ln.strip()) if v.strip()]
+            return delim, skip, names, True
+        except ValueError:
+            skip, names = i + 1, [v.strip().strip('"') for v in split(ln.strip())]
+    return delim, skip, names, False
+
+
+def looks_like_record(path: str | Path) -> bool:
+    """Whether a file found in a folder is taken as a record: a ``.mat``, ``.npy`` or ``.wav`` file, or a text
+    file (TEXT_SUFFIXES) with a line of numbers among the first 50 lines that :func:`read_text` reads. A table
+    of words (the official ``records.csv``, a list of hashes, notes) has none and is not a signal."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix in (".mat", ".npy", ".wav"):
+        return True
+    if suffix not in TEXT_SUFFIXES:
+        return False
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            head = [next(f, "") for _ in range(50)]
+    except OSError:
+        return True  # let the reader say why it cannot be read
+    layout = _layout(head)
+    return layout is not None and layout[3]
 
 
 def _read_generic_mat(path: Path, channel) -> np.ndarray:
@@ -197,7 +234,8 @@ def _with(sig: MeasuredSignal, rpm, unit_scale: float) -> MeasuredSignal:
 
     out = sig
     if rpm is not None:
-        out = replace(out, rpm=_rpm(rpm), rpm_source="given")
+        note = speed_note(_rpm(rpm), sig)
+        out = replace(out, rpm=_rpm(rpm), rpm_source="given", notes=sig.notes + ((note,) if note else ()))
     if unit_scale != 1.0:
         out = replace(out, data=check_samples(out.data * unit_scale, sig.source))
     return out

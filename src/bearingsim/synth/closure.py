@@ -77,8 +77,11 @@ def closure(specs: list[DatasetSpec], bearing="6205") -> list[ClosureCell]:
                 for j, snr in enumerate(spec.snr_db):
                     key = (s.case, size, snr)
                     for k in range(len(spec.seeds)):
-                        signal = MeasuredSignal(res["records"][i, j, k].astype(float), spec.options.fs, s.rpm, "DE",
-                                                source="bearingsim synth")  # fmt: skip
+                        record = res["records"][i, j, k].astype(float)
+                        if not np.all(np.isfinite(record)):  # the run failed (NaN record): no diagnosis to count
+                            verdicts.setdefault(key, Counter())["failed run"] += 1
+                            continue
+                        signal = MeasuredSignal(record, spec.options.fs, s.rpm, "DE", source="bearingsim synth")
                         verdicts.setdefault(key, Counter())[diagnose(signal, bearing, s.rpm).diagnosis] += 1
     return [ClosureCell(c, size, snr, sum(v.values()), v[c], v["uncertain"], dict(v))
             for (c, size, snr), v in sorted(verdicts.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2]))]  # fmt: skip

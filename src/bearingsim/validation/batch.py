@@ -4,26 +4,44 @@ read or analysed gets a row saying why; the others go on."""
 
 from __future__ import annotations
 
+import numbers
 import os
 from pathlib import Path
 
-from ..errors import BAD_INPUT
-from ..iotools.signals import TEXT_SUFFIXES
+from ..errors import BAD_INPUT, InputError
+from ..iotools.signals import TEXT_SUFFIXES, looks_like_record
 
 READABLE = (".mat", ".npy", ".wav", *TEXT_SUFFIXES)
 COLUMNS = ("record", "channel", "fs_hz", "rpm", "rpm_uncertainty", "rpm_source", "diagnosis", "confidence",
            "main_evidence", "notes", "error")  # fmt: skip
 
 
-def expand(inputs) -> list[Path]:
-    """Files named, and the readable files of folders named (sorted), in the order given."""
+def expand(inputs, skipped: list | None = None) -> list[Path]:
+    """Files named, and the records of folders named (sorted), in the order given. In a folder a record is a
+    file that :func:`~bearingsim.iotools.signals.looks_like_record` (.mat, .npy, .wav, or text with a line of
+    numbers); other text files with a readable suffix (the official ``records.csv``) are appended to
+    ``skipped``, when given. A file named is always taken: its reader says what is wrong with it."""
     out = []
     for item in map(Path, inputs):
         if item.is_dir():
-            out += sorted(p for p in item.iterdir() if p.is_file() and p.suffix.lower() in READABLE)
+            found = sorted(p for p in item.iterdir() if p.is_file() and p.suffix.lower() in READABLE)
+            keep = [p for p in found if looks_like_record(p)]
+            out += keep
+            if skipped is not None:
+                skipped += sorted(set(found) - set(keep))
         else:
             out.append(item)
     return out
+
+
+def check_workers(workers, name: str = "workers") -> int | None:
+    """``workers`` as a count of processes ≥ 1, or None (one per CPU), else an InputError naming ``name``."""
+    if workers is None:
+        return None
+    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
+        raise InputError(f"{name} = {workers!r} must be a whole number of processes ≥ 1; leave it out for one per "
+                         "CPU")  # fmt: skip
+    return int(workers)
 
 
 def diagnose_file(path, options: dict) -> dict:
@@ -59,7 +77,7 @@ def diagnose_files(paths, options: dict | None = None, workers: int | None = Non
 
     paths = list(paths)
     options = options or {}
-    workers = max(1, min(workers or len(os.sched_getaffinity(0)), len(paths)))
+    workers = max(1, min(check_workers(workers) or len(os.sched_getaffinity(0)), len(paths)))
     show = progress and sys.stderr.isatty()
     run = partial(diagnose_file, options=options)
     if workers == 1:

@@ -62,9 +62,9 @@ from ..analysis.denoise import cepstrum_prewhiten, remove_discrete
 from ..analysis.envelope import Band, band_squared_envelope_spectra, fast_kurtogram, resample, squared_envelope_spectrum
 from ..analysis.lines import CombTest, comb_test, normalized_power
 from ..analysis.speed import DEFAULT_RPM_RANGE, SpeedEstimate, estimate_speed
-from ..errors import DataError
+from ..errors import DataError, InputTypeError
 from ..geometry import Bearing, get_bearing
-from ..iotools.cwru import MeasuredSignal
+from ..iotools.cwru import MeasuredSignal, speed_note
 
 CONDITIONS = ("normal", "inner", "outer", "ball")
 FAULTS = ("outer", "inner", "ball")
@@ -372,13 +372,21 @@ def diagnose(signal: MeasuredSignal, bearing: Bearing | str = "6205", rpm: float
 
     Parameters
     ----------
+    signal : MeasuredSignal
+        The record (:func:`bearingsim.iotools.read_signal`, or ``MeasuredSignal(data, fs, rpm)``).
     bearing : Bearing or catalogue name
         The bearing at the accelerometer.
     rpm : float, "auto" or None
-        Shaft speed [rev/min]; None uses the record's header or nominal speed, "auto" estimates it.
+        Shaft speed [rev/min]; None uses the record's header or nominal speed, "auto" estimates it. A given
+        speed that contradicts the file's header or nominal speed is kept and noted (``speed_note``).
     rpm_range : (low, high) [rev/min], optional
         Where "auto" searches when the record has no header or nominal speed.
     """
+    if not isinstance(signal, MeasuredSignal):  # its construction checks the samples, fs and rpm
+        raise InputTypeError(
+            f"signal = {type(signal).__name__}: diagnose takes a MeasuredSignal; wrap samples "
+            "as MeasuredSignal(data=x, fs=FS_HZ, rpm=RPM) or read a file with read_signal(path)"
+        )
     bearing = get_bearing(bearing)
     x, fs = np.asarray(signal.data, dtype=float), signal.fs
     speed, source, est = resolve_speed(signal, rpm, rpm_range)
@@ -386,6 +394,8 @@ def diagnose(signal: MeasuredSignal, bearing: Bearing | str = "6205", rpm: float
     sigs, ev_sigs, band, table = _fault_tests(x, fs, setup)
     evidence_q = min((v["q"] for v in ev_sigs.values()), default=1.0)
     notes, power, ok = list(signal.notes), {}, False
+    contradiction = speed_note(speed, signal) if source == "given" else None  # --rpm against the file's speed
+    notes += [contradiction] if contradiction else []
     if not any(v["q"] < ALPHA for v in sigs.values()):
         q_min = min(min(v["q"] for v in sigs.values()), evidence_q)
         ok, why, power = _healthy_checks(x, fs, setup, table, source) if q_min >= ALPHA_NORMAL else (

@@ -11,6 +11,7 @@ speed, the record's fault (7 mil), 2 s at dt = 1e-5 s, the last 1.5 s analysed.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from ..analysis.denoise import wavelet_denoise
 from ..analysis.envelope import envelope_spectrum
@@ -42,6 +43,7 @@ class RecordComparison:
     simulated: Line
     measured_method: str
     signal_fs: float
+    notes: tuple[str, ...] = ()
     denoised: object = field(repr=False, default=None)
     raw: object = field(repr=False, default=None)
     spectrum: Spectrum | None = field(repr=False, default=None)
@@ -56,7 +58,7 @@ class RecordComparison:
             "measured_error": self.measured.error, "simulated_error": self.simulated.error,
             "measured_snr": self.measured.snr, "simulated_snr": self.simulated.snr,
             "measured_method": self.measured_method, "measured_plain_hz": self.measured_plain.found_hz,
-            "measured_plain_snr": self.measured_plain.snr,
+            "measured_plain_snr": self.measured_plain.snr, "notes": list(self.notes),
             "paper_model_hz_at_1750": paper[0], "paper_experiment_hz_at_1750": paper[1],
         }  # fmt: skip
 
@@ -67,8 +69,15 @@ def theory_frequency(scenario: Scenario, condition: str) -> float:
 
 
 def compare_record(number: int, data_dir=None, duration: float = 2.0, dt: float = 1e-5) -> RecordComparison:
-    """Measure, simulate and compare one CWRU record."""
+    """Measure, simulate and compare one CWRU record. A file that is another official record by its SHA-256
+    is refused (its row would carry this record's number and another's data); the reader's notes (a file
+    that is not byte-identical to the official one) go into the row."""
     sig = read_cwru(number, "DE", data_dir)
+    if sig.record != number:  # another record's data under this number: refused, never compared as this one
+        why = "; ".join(sig.notes) or f"{sig.source} is identified as record {sig.record}, not record {number}"
+        other = f", or validate record {sig.record}" if sig.record is not None else ""
+        raise DataError(f"{why}: put the official {number}.mat in {Path(sig.source).parent} (bearingsim data fetch "
+                        f"cwru {number}){other}")  # fmt: skip
     cond = sig.info.condition
     defects = () if cond == "normal" else (Defect(cond, length=sig.info.fault_diameter),)
     scenario = Scenario(rpm=sig.rpm, defects=defects)
@@ -86,8 +95,8 @@ def compare_record(number: int, data_dir=None, duration: float = 2.0, dt: float 
         method = f"envelope {band.low:.0f}–{band.high:.0f} Hz (SK {band.kurtosis:.2f})"
     tr = simulate(scenario, duration, dt).steady_state(0.5)
     simulated = find_line(tr.spectrum("y", "velocity"), f0, "model", tolerance=0.02)
-    return RecordComparison(number, cond, sig.rpm, f0, measured, measured_plain, simulated, method, fs, den, x,
-                            plain, env, tr)  # fmt: skip
+    return RecordComparison(number, cond, sig.rpm, f0, measured, measured_plain, simulated, method, fs, sig.notes,
+                            den, x, plain, env, tr)  # fmt: skip
 
 
 def validate(records=DEFAULT_RECORDS, data_dir=None, progress: bool = False,
