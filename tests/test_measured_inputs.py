@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from scipy.io import loadmat, savemat
 
+import bearingsim as bs
 from bearingsim.errors import DataError, InputError, InputTypeError
 from bearingsim.iotools import read_cwru, read_signal
 from bearingsim.iotools.signals import MeasuredSignal
@@ -189,3 +190,17 @@ def test_csv_path_is_checked_and_its_folder_created(tmp_path, capsys):
     rows = list(csv.DictReader(target.read_text().splitlines()))
     assert [r["diagnosis"] for r in rows] == ["outer"] and rows[0]["rpm"] == "1796.0"
     assert sorted(p.name for p in target.parent.iterdir()) == ["x.csv"]  # no temporary file left
+
+
+# --- a record of `bearingsim synth` says its own rate and speed ----------------------------------------------
+@pytest.mark.parametrize("ext", ["npy", "csv", "wav", "mat", "nc"])
+def test_a_synthetic_record_is_read_back_with_its_rate_and_speed(tmp_path, ext):
+    # diagnose refused synth's .npy, .csv and .mat without --fs, its 1-s .wav without --rpm, and its .nc outright.
+    from bearingsim.synth import synthesize
+
+    rec = synthesize(bs.Scenario(rpm=1797.0), duration=0.2, transient=0.05)
+    rec.save(tmp_path / f"r.{ext}")
+    sig = read_signal(tmp_path / f"r.{ext}", unit_scale=9.80665 if ext == "wav" else 1.0)  # WAV holds g
+    assert sig.fs == 12000.0 and sig.rpm == 1797.0 and sig.data.size == rec.data.size
+    np.testing.assert_allclose(sig.data, rec.data, rtol=1e-6 if ext == "wav" else 1e-8, atol=1e-12)
+    assert read_signal(tmp_path / f"r.{ext}", fs=24000.0, rpm=1700.0).fs == 24000.0  # what is given wins

@@ -194,6 +194,9 @@ def read_signal(path: str | Path, fs: float | None = None, rpm: float | None = N
     if suffix == ".mat":
         mat_keys = load_mat(path)
         if any(re.fullmatch(r"X\d+_(DE|FE|BA)_time", k) for k in mat_keys):
+            meta = _mat_metadata(mat_keys)  # a record of `bearingsim synth` carries its rate
+            if rate is None and "fs_hz" in meta:
+                rate = check_rate(meta["fs_hz"], f"fs_hz of {path.name}'s bearingsim_metadata")
             sig = read_cwru(path, "DE" if channel is None else str(channel), fs=rate, mat=mat_keys)
             return _with(sig, rpm, unit_scale)
         data = _read_generic_mat(path, channel)
@@ -208,14 +211,66 @@ def read_signal(path: str | Path, fs: float | None = None, rpm: float | None = N
     elif suffix in TEXT_SUFFIXES or suffix == "":
         data, time_rate = read_text(path, channel)
         rate = rate if rate is not None else (check_rate(time_rate, "the time column's rate") if time_rate else None)
+    elif suffix == ".nc":
+        data, nc_rate, nc_rpm = _read_synth_netcdf(path)
+        rate = rate if rate is not None else nc_rate
+        meta_rpm = nc_rpm
     else:
-        raise DataError(f"{path}: unknown format {suffix!r}; readable: .mat, .npy, .wav, {', '.join(TEXT_SUFFIXES)}")
+        raise DataError(f"{path}: unknown format {suffix!r}; readable: .mat, .npy, .wav, .nc (bearingsim synth), "
+                        f"{', '.join(TEXT_SUFFIXES)}")  # fmt: skip
+    fs_source = "given" if fs is not None else "file"
+    if suffix != ".nc":
+        meta = synth_metadata(path)  # `bearingsim synth` writes its rate and speed beside the samples
+        meta_rpm = meta.get("rpm")
+        if rate is None and "fs_hz" in meta:
+            rate, fs_source = check_rate(meta["fs_hz"], f"fs_hz of {path.name}.json"), "file metadata"
     if rate is None:
         raise DataError(f"{path.name}: this {suffix or 'text'} file does not carry its sampling rate; give --fs HZ")
     data = check_samples(np.asarray(data, dtype=float) * unit_scale, str(path))
-    fs_source = "given" if fs is not None else "file"
-    return MeasuredSignal(data, rate, _rpm(rpm), str(channel if channel is not None else 0), None, None, str(path),
-                          "given" if rpm is not None else "", fs_source)  # fmt: skip
+    rpm_source = "given" if rpm is not None else ("file metadata" if meta_rpm is not None else "")
+    return MeasuredSignal(data, rate, _rpm(rpm if rpm is not None else meta_rpm), str(channel if channel is not None
+                          else 0), None, None, str(path), rpm_source, fs_source)  # fmt: skip
+
+
+def _mat_metadata(mat_keys: dict) -> dict:
+    """The ``bearingsim_metadata`` JSON text of a .mat record written by ``bearingsim synth``, or {}."""
+    import json
+
+    raw = mat_keys.get("bearingsim_metadata")
+    try:
+        meta = json.loads(str(np.asarray(raw).reshape(-1)[0])) if raw is not None else {}
+    except (ValueError, IndexError):
+        return {}
+    return meta if isinstance(meta, dict) and "bearingsim_version" in meta else {}
+
+
+def synth_metadata(path: Path) -> dict:
+    """The metadata ``bearingsim synth`` wrote beside a .npy, .csv or .wav record (``FILE.json``, with
+    ``bearingsim_version``, ``fs_hz`` [Hz] and ``rpm`` [rev/min]), or {} where there is none."""
+    import json
+
+    side = path.with_name(path.name + ".json")
+    try:
+        meta = json.loads(side.read_text())
+    except (OSError, ValueError):
+        return {}
+    return meta if isinstance(meta, dict) and "bearingsim_version" in meta else {}
+
+
+def _read_synth_netcdf(path: Path) -> tuple[np.ndarray, float | None, float | None]:
+    """A NetCDF record of ``bearingsim synth``: its ``acceleration`` [m/s²], fs [Hz] and shaft speed [rev/min]."""
+    import xarray as xr
+
+    try:
+        with xr.open_dataset(path) as ds:
+            if "acceleration" not in ds:
+                raise DataError(f"{path}: a NetCDF file without the variable 'acceleration' of bearingsim synth")
+            data = np.asarray(ds["acceleration"].values, dtype=float)
+            fs, rpm = ds.attrs.get("fs_hz"), ds.attrs.get("rpm")
+    except (OSError, ValueError) as e:
+        raise DataError(f"{path} is not a readable NetCDF file: {e}") from None
+    return data, (None if fs is None else check_rate(float(fs), f"fs_hz of {path.name}")), \
+        (None if rpm is None else float(rpm))
 
 
 def _rpm(rpm) -> float | None:
