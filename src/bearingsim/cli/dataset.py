@@ -15,17 +15,18 @@ def cmd_dataset(args) -> int:
     import bearingsim as bs
     from bearingsim.scenario_file import load_scenario
     from bearingsim.sweep import parse_range
-    from bearingsim.synth.dataset import DatasetSpec, run_dataset
+    from bearingsim.synth.dataset import DatasetSpec, check_dataset, run_dataset
 
     from .sweeps import _axes
 
     args.defect_size = args.size
     base = with_slip(load_scenario(args.scenario)[0] if args.scenario else bs.Scenario(), args)
     snrs = tuple(float_or_inf(v, "snr") for v in args.snr.split(",") if v.strip())
-    seeds = tuple(int(v) for v in parse_range(args.seeds, "seeds"))
+    seeds = tuple(parse_range(args.seeds, "seeds"))  # DatasetSpec refuses a seed that is not a whole number
     spec = DatasetSpec(base=base, axes=_axes(args), snr_db=snrs, seeds=seeds, options=acquisition_options(args),
                        background=args.background or "", background_dir=args.data_dir or "",
                        chunk_size=args.chunk_size)  # fmt: skip
+    check_dataset(spec, args.out, args.threads, args.dask)  # before the announcement: a refusal is one line
     if not args.quiet:
         print(f"{spec.n_records} records ({spec.n_runs} runs × {len(snrs)} SNR × {len(seeds)} seeds) of "
               f"{spec.options.duration:g} s at {spec.options.fs:g} Hz, about "

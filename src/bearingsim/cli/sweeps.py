@@ -19,11 +19,13 @@ def _axes(args) -> dict:
     from bearingsim.sweep import parse_range
 
     axes = {}
-    if args.case:
+    if args.case is not None:  # given, even empty: an empty --case is refused, not read as no case axis
         axes["case"] = [c.strip() for c in args.case.split(",") if c.strip()]
+        if not axes["case"]:
+            raise InputError(f"--case = {args.case!r} has no values; give a comma list of normal, inner, outer, ball")
     for attr, (axis, kind) in AXES.items():
         text = getattr(args, attr)
-        if text:
+        if text is not None:
             axes[axis] = parse_range(text, attr.replace("_", "-"), kind)
     return axes
 
@@ -38,8 +40,6 @@ def _spec(args):
     for flag, value in (("--chunk-size", args.chunk_size), ("--tail-every", args.tail_every)):
         if value < 1:
             raise InputError(f"{flag} = {value} must be an integer ≥ 1")
-    if args.threads is not None and args.threads < 1:
-        raise InputError(f"--threads = {args.threads} must be an integer ≥ 1")
     axes = _axes(args)
     if "case" in axes and args.reading is not None and get_reading(args.reading).amplitude != "geometric":
         raise InputError(f"--reading {args.reading} sets the impulse amplitude, which the --case axis does not carry "
@@ -77,6 +77,7 @@ def cmd_sweep(args) -> int:
     failed = {int(i): int(v) for i, v in enumerate(status) if v not in (0, -9)}
     summary = {"out": str(args.out), "runs": spec.n_runs, "computed_chunks": len(report.computed_chunks),
                "skipped_chunks": len(report.skipped_chunks), "repaired_chunks": report.repaired_chunks,
+               "recreated_variables": report.recreated_arrays,
                "failed_runs": len(failed), "failed": [{"run": i, "point": spec.point(i), "status": v}
                                                       for i, v in list(failed.items())[:20]],
                "steps": report.steps, "wall_s": report.wall_s,
@@ -101,9 +102,11 @@ def cmd_sweep(args) -> int:
 def _refuse_early(spec, args) -> None:
     """The checks run_sweep makes before any work, made before the announcement, so a refusal is one line."""
     from bearingsim import guards
+    from bearingsim.sweep.engine import check_threads
     from bearingsim.sweep.runner import check_scheduler
     from bearingsim.sweep.store import check_store_path
 
+    check_threads(args.threads)
     check_store_path(args.out)
     if args.dask and args.dask != "local":
         check_scheduler(args.dask)

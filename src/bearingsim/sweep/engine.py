@@ -56,6 +56,22 @@ def _extreme_runs(spec: SweepSpec):
             for k in (0, n - 1)]  # fmt: skip
 
 
+def check_threads(threads: int | None) -> int | None:
+    """``threads`` (numba threads of the local engine; None: all) checked against what numba can run: an
+    integer from 1 to ``numba.config.NUMBA_NUM_THREADS`` (the cores, unless the environment variable
+    NUMBA_NUM_THREADS set another number before numba started). Sweeps, datasets and chunks all check here."""
+    import numba
+
+    most = int(numba.config.NUMBA_NUM_THREADS)
+    if threads is None:
+        return None
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 1 <= threads <= most:
+        raise InputError(f"threads (--threads) = {threads!r} must be an integer from 1 to {most} "
+                         f"(numba.config.NUMBA_NUM_THREADS, the threads numba started with); give 1 … {most}, or "
+                         "leave it out for all of them (for more, set NUMBA_NUM_THREADS in the environment first)")
+    return int(threads)
+
+
 def compute_chunk(spec: SweepSpec, chunk: int, threads: int | None = None) -> dict[str, np.ndarray]:
     """All results of one chunk of runs: scalars, Poincaré sections and (on request) the tails."""
     return chunk_metrics(spec, integrate_chunk(spec, chunk, threads))
@@ -114,7 +130,7 @@ class ChunkJob:
         """Integrate (compiled, GIL released): the raw results that :func:`chunk_metrics` reads."""
         import numba
 
-        if threads is not None:
+        if check_threads(threads) is not None:
             numba.set_num_threads(threads)
         if self.prepared is None:
             return _warm_chain(self.spec, self.runs)

@@ -13,24 +13,25 @@ import numpy as np
 
 from .. import guards
 from ..kernels import Status
-from .engine import chunk_metrics, compute_chunk, prepare_chunk, split_raw, tail_capacity
+from .engine import check_threads, chunk_metrics, compute_chunk, prepare_chunk, split_raw, tail_capacity
 from .spec import SweepSpec
 from .store import (ChunkWriter, StoreLock, check_store_path, create_or_resume, damaged_chunks, done_chunks,
-                    mark_undone)
+                    mark_undone, restore_missing_arrays)
 from ..errors import InputError, ResourceLimitError
 
 
 @dataclass
 class SweepReport:
     """What a call of :func:`run_sweep` did: chunks computed now, chunks found already done, runs that failed
-    (run index → :class:`bearingsim.kernels.Status`), finished chunks that failed their checksum and were
-    recomputed, wall time [s]."""
+    (run index → :class:`bearingsim.kernels.Status`), finished chunks that failed their checksum (or lost a
+    variable) and were recomputed, the variables the store had lost and that were recreated, wall time [s]."""
 
     path: Path
     computed_chunks: list[int] = field(default_factory=list)
     skipped_chunks: list[int] = field(default_factory=list)
     failed_runs: dict[int, Status] = field(default_factory=dict)
     repaired_chunks: list[int] = field(default_factory=list)
+    recreated_arrays: list[str] = field(default_factory=list)
     wall_s: float = 0.0
     steps: int = 0
 
@@ -107,7 +108,7 @@ def run_sweep(
     Parameters
     ----------
     threads : int, optional
-        numba threads for the local engine (default: all cores).
+        numba threads for the local engine, 1 to ``numba.config.NUMBA_NUM_THREADS`` (default: all of them).
     dask : str, optional
         "local" for a LocalCluster on this machine, or a scheduler address ("tcp://host:8786").
     max_chunks : int, optional
@@ -120,6 +121,7 @@ def run_sweep(
         scheduler, a store held by another writer (StoreLockedError) or made for another sweep.
     """
     check_store_path(path)
+    check_threads(threads)
     if dask and dask != "local":
         check_scheduler(dask)
     for msg in check_sweep(spec, path):
@@ -134,14 +136,22 @@ def _run_locked(spec, path, threads, dask, quiet, max_chunks) -> SweepReport:
     start = time.perf_counter()
     root = create_or_resume(path, spec)
     report = SweepReport(Path(path))
+    # A lost variable is damage to every chunk, as a failed checksum is to one: it is created again, empty,
+    # and the finished chunks are computed again (their other data are rewritten with the same numbers).
+    report.recreated_arrays = restore_missing_arrays(root, spec)
     done = set(done_chunks(root).tolist())
-    report.repaired_chunks = damaged_chunks(root, spec, sorted(done))
-    if report.repaired_chunks:
-        listed = ", ".join(map(str, report.repaired_chunks[:10]))
-        warnings.warn(f"{len(report.repaired_chunks)} finished chunk(s) of {path} fail their checksum (chunks "
-                      f"{listed}): recomputing them", stacklevel=3)  # fmt: skip
-        mark_undone(root, report.repaired_chunks)
-        done -= set(report.repaired_chunks)
+    if report.recreated_arrays:
+        report.repaired_chunks = sorted(done)
+        warnings.warn(f"{path} had lost its variable(s) {', '.join(report.recreated_arrays)}: recreated, and its "
+                      f"{len(done)} finished chunk(s) recomputed", stacklevel=3)  # fmt: skip
+    else:
+        report.repaired_chunks = damaged_chunks(root, spec, sorted(done))
+        if report.repaired_chunks:
+            listed = ", ".join(map(str, report.repaired_chunks[:10]))
+            warnings.warn(f"{len(report.repaired_chunks)} finished chunk(s) of {path} fail their checksum (chunks "
+                          f"{listed}): recomputing them", stacklevel=3)  # fmt: skip
+    mark_undone(root, report.repaired_chunks)
+    done -= set(report.repaired_chunks)
     report.skipped_chunks = sorted(done)
     pending = [c for c in range(spec.n_chunks) if c not in done]
     if max_chunks is not None:

@@ -69,6 +69,40 @@ def parse_range(text: str, name: str, kind: str | None = None) -> np.ndarray:
     return np.array(values, dtype=float)
 
 
+def _axis_values(name: str, values) -> tuple:
+    """One axis's values as a tuple (names for "case", floats for the others), refused when the axis is not a
+    list, is empty, or repeats a value (a repeated point would be computed twice and stored as two)."""
+    example = "['inner']" if name == "case" else "[1750.0]"
+    try:
+        ndim = np.ndim(values)
+    except ValueError:  # a ragged nesting
+        ndim = -1
+    if isinstance(values, (str, bytes, dict)) or ndim != 1:
+        raise InputError(f"sweep axis {name!r} = {guards.short(values)} must be a list of values, e.g. "
+                         f"{{{name!r}: {example}}} for one point")  # fmt: skip
+    values = list(values)
+    if not values:
+        raise InputError(f"sweep axis {name!r} is empty")
+    if name == "case":
+        for c in values:
+            require_choice("case", c, CASES)
+    else:
+        try:
+            values = [float(v) for v in values]
+        except (TypeError, ValueError):
+            raise InputError(f"sweep axis {name!r} = {guards.short(values)} must hold numbers "
+                             f"[{AXES[name]}]") from None  # fmt: skip
+    seen, repeated = set(), []
+    for v in values:
+        if v in seen and v not in repeated:
+            repeated.append(v)
+        seen.add(v)
+    if repeated:
+        shown = ", ".join(repr(v) if name == "case" else f"{v:g} {AXES[name]}" for v in repeated)
+        raise InputError(f"sweep axis {name!r} repeats {shown}: each value may appear once; drop the repeats")
+    return tuple(values)
+
+
 @dataclass(frozen=True)
 class SweepSpec:
     """A sweep over the product of ``axes`` (name → values, SI; "case" → names), around ``base``.
@@ -79,7 +113,8 @@ class SweepSpec:
         Everything that is not swept.
     axes : dict
         Ordered as :data:`AXIS_ORDER`: "case" (normal, inner, outer, ball), "clearance" [m], "rpm" [rev/min],
-        "load" (W_y [N]), "defect_size" (defect length [m]).
+        "load" (W_y [N]), "defect_size" (defect length [m]); each a list of distinct values (one point:
+        a list of one).
     transient : float
         Time discarded before recording [s].
     record : float
@@ -123,18 +158,7 @@ class SweepSpec:
     warm_transient: float = 0.1
 
     def __post_init__(self) -> None:
-        axes = {}
-        for name in AXIS_ORDER:
-            if name in self.axes:
-                values = list(self.axes[name])
-                if not values:
-                    raise InputError(f"sweep axis {name!r} is empty")
-                if name == "case":
-                    for c in values:
-                        require_choice("case", c, CASES)
-                    axes[name] = tuple(values)
-                else:
-                    axes[name] = tuple(float(v) for v in values)
+        axes = {name: _axis_values(name, self.axes[name]) for name in AXIS_ORDER if name in self.axes}
         unknown = set(self.axes) - set(AXIS_ORDER)
         if unknown:
             raise InputError(f"unknown sweep axes: {', '.join(sorted(unknown))}; known: {', '.join(AXIS_ORDER)}")

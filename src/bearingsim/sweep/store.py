@@ -2,7 +2,9 @@
 
 A chunk's data and the SHA-256 of the data as they read back are written first, its ``done`` flag last: a
 chunk cut off mid-write is simply computed again, and a finished chunk damaged later (a file deleted,
-a bit flipped, two files swapped) fails its checksum on resume and is recomputed. A store made for another
+a bit flipped, two files swapped) fails its checksum on resume and is recomputed; a variable lost altogether
+(its folder deleted) is created again and every finished chunk recomputed. Until then :func:`open_sweep`
+refuses the store, and it never shows the data of a chunk not marked done. A store made for another
 sweep (other parameters, other chunking) is refused, never mixed. One writer at a time: a lock file beside
 the store (``<store>.lock``) holds the writer's pid and host; a lock whose process is gone is stale and taken
 over, a live one refuses the second writer.
@@ -63,6 +65,61 @@ def check_store_path(path: str | Path) -> None:
         raise InputError(f"--out = {str(path)!r}: its folder is not writable")
 
 
+def _array_definitions(spec: SweepSpec) -> dict[str, tuple[dict, dict]]:
+    """Every array of the store of ``spec``: name → (create_array's arguments, attributes)."""
+    n, c = spec.n_runs, spec.chunk_size
+    out = {}
+    per_run = {"shape": (n,), "chunks": (c,), "dimension_names": ["run"]}
+    for name, (unit, desc) in SCALARS.items():
+        out[name] = ({**per_run, "dtype": "f8", "fill_value": np.nan}, {"units": unit, "long_name": desc})
+    for name, desc in INTEGERS.items():
+        out[name] = ({**per_run, "dtype": "i8", "fill_value": -9}, {"long_name": desc})
+    S = section_capacity(spec)
+    for k in SECTION_VARS:
+        out[f"poincare_{k}"] = ({"shape": (n, S), "chunks": (c, S), "dtype": "f8", "fill_value": np.nan,
+                                 "dimension_names": ["run", "section"]},
+                                {"units": "m" if k in ("x", "y") else "m/s",
+                                 "long_name": f"{k} sampled every varying-compliance period"})  # fmt: skip
+    if spec.keep_tail:
+        L = tail_capacity(spec)
+        out["trajectory"] = ({"shape": (n, L, 4), "chunks": (c, L, 4), "dtype": "f8", "fill_value": np.nan,
+                              "dimension_names": ["run", "sample", "state"]},
+                             {"units": "m, m, m/s, m/s",
+                              "long_name": f"recorded trajectory, every {spec.tail_every} steps"})  # fmt: skip
+    out["done"] = ({"shape": (spec.n_chunks,), "chunks": (1,), "dtype": "u1", "fill_value": 0,
+                    "dimension_names": ["chunk"]}, {})  # fmt: skip
+    out[CHECKSUM] = ({"shape": (spec.n_chunks, 32), "chunks": (1, 32), "dtype": "u1", "fill_value": 0,
+                      "dimension_names": ["chunk", "byte"]},
+                     {"long_name": "SHA-256 of the chunk's data as stored, recorded when it was marked done"})
+    return out
+
+
+def missing_arrays(root, spec: SweepSpec) -> list[str]:
+    """The arrays the store of ``spec`` must have and has not (a folder deleted, its metadata lost).
+
+    A store written before the checksums (no :data:`CHECKSUM` array) is of an older version, which may lack
+    the scalars added since (chaos01_K, motion_type, …): those it is not asked for. Every store with
+    checksums was written with all of :data:`SCALARS` and :data:`INTEGERS`, so there a missing one is damage.
+    """
+    names = set(root.array_keys())
+    required = _array_definitions(spec)
+    if CHECKSUM not in names:
+        required = {k: v for k, v in required.items() if k not in (*SCALARS, *INTEGERS, CHECKSUM)}
+    return [name for name in required if name not in names]
+
+
+def restore_missing_arrays(root, spec: SweepSpec) -> list[str]:
+    """Create again, empty, the arrays of :func:`missing_arrays` (over whatever is left of them); return their
+    names. A recreated array holds no chunk's data, so every chunk marked done must then be computed again
+    (the caller clears their flags); a recreated ``done`` marks none done."""
+    missing = missing_arrays(root, spec)
+    definitions = _array_definitions(spec)
+    for name in missing:
+        kw, attrs = definitions[name]
+        root.create_array(name, overwrite=True, **kw).attrs.update(attrs)
+    return missing
+
+
 def create_or_resume(path: str | Path, spec: SweepSpec):
     """Open the store for ``spec``: create it, or check that an existing one holds the same sweep."""
     import zarr
@@ -85,34 +142,13 @@ def create_or_resume(path: str | Path, spec: SweepSpec):
             )
         return root
     root = zarr.open_group(str(path), mode="w")
-    n, c = spec.n_runs, spec.chunk_size
-    for name, (unit, desc) in SCALARS.items():
-        a = root.create_array(name, shape=(n,), chunks=(c,), dtype="f8", fill_value=np.nan, dimension_names=["run"])
-        a.attrs.update(units=unit, long_name=desc)
-    for name, desc in INTEGERS.items():
-        a = root.create_array(name, shape=(n,), chunks=(c,), dtype="i8", fill_value=-9, dimension_names=["run"])
-        a.attrs.update(long_name=desc)
-    S = section_capacity(spec)
-    for k in SECTION_VARS:
-        a = root.create_array(f"poincare_{k}", shape=(n, S), chunks=(c, S), dtype="f8", fill_value=np.nan,
-                              dimension_names=["run", "section"])  # fmt: skip
-        a.attrs.update(units="m" if k in ("x", "y") else "m/s",
-                       long_name=f"{k} sampled every varying-compliance period")  # fmt: skip
-    if spec.keep_tail:
-        L = tail_capacity(spec)
-        a = root.create_array("trajectory", shape=(n, L, 4), chunks=(c, L, 4), dtype="f8", fill_value=np.nan,
-                              dimension_names=["run", "sample", "state"])  # fmt: skip
-        a.attrs.update(units="m, m, m/s, m/s", long_name=f"recorded trajectory, every {spec.tail_every} steps")
-    root.create_array("done", shape=(spec.n_chunks,), chunks=(1,), dtype="u1", fill_value=0,
-                      dimension_names=["chunk"])  # fmt: skip
-    a = root.create_array(CHECKSUM, shape=(spec.n_chunks, 32), chunks=(1, 32), dtype="u1", fill_value=0,
-                          dimension_names=["chunk", "byte"])  # fmt: skip
-    a.attrs.update(long_name="SHA-256 of the chunk's data as stored, recorded when it was marked done")
+    for name, (kw, attrs) in _array_definitions(spec).items():
+        root.create_array(name, **kw).attrs.update(attrs)
     from .. import __version__
 
     root.attrs.update(
         bearingsim_sweep=spec.to_json(), fingerprint=spec.fingerprint(), chunk_size=spec.chunk_size,
-        n_runs=n, scenario=spec.base.to_json(), bearingsim_version=__version__,
+        n_runs=spec.n_runs, scenario=spec.base.to_json(), bearingsim_version=__version__,
     )  # fmt: skip
     return root
 
@@ -311,7 +347,10 @@ class StoreLock:
 
 def open_sweep(path: str | Path):
     """The sweep as an xarray Dataset with one dimension per axis (case, clearance, rpm, …), units on every
-    variable and the sweep and base scenario (JSON) in its attributes. Runs not yet computed are NaN."""
+    variable and the sweep and base scenario (JSON) in its attributes. Runs not yet computed (their chunk not
+    marked done) are NaN, their integers -9; ``complete`` says which runs are computed. A store that has lost
+    a variable, or whose finished chunks fail their checksum, raises StoreDamagedError (rerunning the sweep
+    repairs it)."""
     import xarray as xr
 
     path = Path(path)
@@ -324,7 +363,12 @@ def open_sweep(path: str | Path):
     if "bearingsim_sweep" not in root.attrs:
         raise InputError(f"{path} is not a bearingsim sweep store")
     spec = SweepSpec.from_json(root.attrs["bearingsim_sweep"])
-    bad = damaged_chunks(root, spec, done_chunks(root))
+    missing = missing_arrays(root, spec)
+    if missing:
+        raise StoreDamagedError(f"{path}: the store has lost its variable(s) {', '.join(missing)}; rerun the same "
+                                "sweep command to recreate them and recompute the finished chunks")  # fmt: skip
+    finished = done_chunks(root)
+    bad = damaged_chunks(root, spec, finished)
     if bad:
         listed = ", ".join(map(str, bad[:10])) + (f" and {len(bad) - 10} more" if len(bad) > 10 else "")
         raise StoreDamagedError(f"{path}: {len(bad)} finished chunk(s) fail their checksum (chunks {listed}); "
@@ -334,22 +378,30 @@ def open_sweep(path: str | Path):
     coords = {}
     for name, values in spec.axes.items():
         coords[name] = (name, np.array(values), {"units": AXES[name]} if AXES[name] else {})
+    done = np.zeros(spec.n_chunks, dtype=bool)
+    done[finished] = True
+    computed = np.repeat(done, spec.chunk_size)[: spec.n_runs]
+
+    def values(a):
+        """The array's runs, those of chunks not marked done as its fill value (NaN, -9): a chunk cut off
+        between its data and its flag may hold some of its data, which are not results until it is done."""
+        v = a[:]
+        v[~computed] = a.fill_value
+        return v.reshape(shape + a.shape[1:])
+
     data = {}
     for name in list(SCALARS) + list(INTEGERS):
-        if name not in root:  # a store written by an older version
+        if name not in root:  # a store written by an older version (missing_arrays: one without checksums)
             continue
         a = root[name]
-        data[name] = (dims, a[:].reshape(shape), dict(a.attrs))
+        data[name] = (dims, values(a), dict(a.attrs))
     for k in SECTION_VARS:
         a = root[f"poincare_{k}"]
-        data[f"poincare_{k}"] = (dims + ["section"], a[:].reshape(shape + (a.shape[1],)), dict(a.attrs))
+        data[f"poincare_{k}"] = (dims + ["section"], values(a), dict(a.attrs))
     if "trajectory" in root:
         a = root["trajectory"]
-        data["trajectory"] = (dims + ["sample", "state"], a[:].reshape(shape + a.shape[1:]), dict(a.attrs))
-    done = np.zeros(spec.n_chunks, dtype="u1")
-    done[done_chunks(root)] = 1
-    complete = np.repeat(done, spec.chunk_size)[: spec.n_runs].astype(bool).reshape(shape)
-    data["complete"] = (dims, complete, {"long_name": "run computed and stored"})
+        data["trajectory"] = (dims + ["sample", "state"], values(a), dict(a.attrs))
+    data["complete"] = (dims, computed.reshape(shape), {"long_name": "run computed and stored"})
     attrs = {k: root.attrs[k] for k in ("bearingsim_sweep", "scenario", "bearingsim_version")}
     attrs["axes"] = json.dumps(dims)
     return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -29,6 +29,7 @@ import numpy as np
 from ..model import Scenario
 from ..sweep.spec import AXES, AXIS_ORDER
 from ..sweep.store import StoreMismatchError
+from .measurement import check_band, background_segment, filter_halfwidth, rate_change
 from .record import SynthOptions, acquire, record_spec, sensor_signal
 from ..errors import InputError
 
@@ -59,7 +60,7 @@ class DatasetSpec:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "snr_db", tuple(float(v) for v in self.snr_db))
-        object.__setattr__(self, "seeds", tuple(int(v) for v in self.seeds))
+        object.__setattr__(self, "seeds", _seeds(self.seeds))
         if not self.snr_db or not self.seeds:
             raise InputError("a dataset needs at least one SNR and one seed")
         for v in self.snr_db:
@@ -68,6 +69,9 @@ class DatasetSpec:
             dataclasses.replace(self.options, seed=v)
         if len(set(self.seeds)) != len(self.seeds) or len(set(self.snr_db)) != len(self.snr_db):
             raise InputError(f"snr {self.snr_db} and seeds {self.seeds} must not repeat a value")
+        if self.options.snr_band is not None and any(v != math.inf for v in self.snr_db):
+            # Here, before any store: the first noisy record would refuse it only once the store is made.
+            check_band(self.options.snr_band, self.options.fs)
         if not isinstance(self.chunk_size, int) or self.chunk_size < 1:
             raise InputError(f"chunk_size = {self.chunk_size!r} must be an integer ≥ 1")
         object.__setattr__(self, "sweep", record_spec(self.base, self.options, self.axes, self.chunk_size))
@@ -106,6 +110,21 @@ class DatasetSpec:
         d = self.to_dict()
         d.pop("chunk_size")
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _seeds(seeds) -> tuple[int, ...]:
+    """The seeds as integers; a value that is not a whole number (1.5, "1", NaN) is refused, never truncated."""
+    if isinstance(seeds, (str, bytes)) or np.ndim(seeds) != 1:
+        raise InputError(f"seeds = {seeds!r} must be a list of integers ≥ 0, e.g. (0,) or (0, 1, 2)")
+    out = []
+    for v in seeds:
+        whole = isinstance(v, (int, np.integer)) or (isinstance(v, (float, np.floating)) and float(v).is_integer())
+        if isinstance(v, bool) or not whole:
+            shown = f"{v:g}" if isinstance(v, (float, np.floating)) else repr(v)
+            raise InputError(f"seed (--seeds) = {shown} is not an integer; seeds are integers ≥ 0, e.g. --seeds "
+                             "0,1,2 or 0:9:1")  # fmt: skip
+        out.append(int(v))
+    return tuple(out)
 
 
 def load_background(spec: DatasetSpec):
@@ -216,14 +235,52 @@ class DatasetReport:
         return 60.0 * self.records / self.wall_s if self.wall_s > 0 else 0.0
 
 
+def check_dataset(spec: DatasetSpec, path, threads: int | None = None, dask: str | None = None):
+    """Refuse, before a store is made, what cannot run: the store's path, ``threads``, a dask scheduler that
+    does not answer, the sweep's checks (speed, step, work), a sampling rate the simulated rate does not
+    resample to within the record's padding, a background that cannot be read or is too short (unless read
+    on remote workers). Returns the background (a MeasuredSignal) or None."""
+    from .. import guards
+    from ..sweep.engine import check_threads
+    from ..sweep.runner import check_scheduler
+    from ..sweep.store import check_store_path
+
+    check_store_path(path)
+    check_threads(threads)
+    if dask and dask != "local":
+        check_scheduler(dask)
+    guards.check_sweep_spec(spec.sweep)
+    opts = spec.options
+    speeds = sorted(set(spec.sweep.axes.get("rpm", (spec.sweep.base.rpm,))))
+    for rpm in speeds:  # every step's resampling ratio (cheap); the filter's length (a filter design) at the ends
+        fs_in = 1.0 / spec.sweep.plan(guards.at_rpm(spec.sweep.base, rpm))["dt"]
+        rate_change(fs_in, opts.fs)
+        if rpm in (speeds[0], speeds[-1]) and filter_halfwidth(fs_in, opts.fs) > opts.pad:
+            raise InputError(f"the anti-alias filter is longer than the record's padding at fs = {opts.fs:g} Hz "
+                             f"({rpm:g} rev/min)")  # fmt: skip
+    if dask and dask != "local":
+        return None
+    background = load_background(spec)
+    if background is not None:
+        background_segment(background, opts.fs, opts.n_samples, np.random.default_rng(0))  # refuses a short one
+    return background
+
+
 def run_dataset(spec: DatasetSpec, path, threads: int | None = None, dask: str | None = None,
                 quiet: bool = False, max_chunks: int | None = None) -> DatasetReport:  # fmt: skip
     """Compute every chunk of ``spec`` not yet in the store at ``path`` (locally with numba threads, or on
-    dask.distributed: "local" or a scheduler address), with a progress bar in records."""
+    dask.distributed: "local" or a scheduler address), with a progress bar in records. What
+    :func:`check_dataset` refuses is refused before the store is made; a store made by this call and left
+    without a finished chunk by an error is removed again (it holds nothing, and would refuse the corrected
+    command as "made with other parameters")."""
+    import shutil
+
     from tqdm.auto import tqdm
 
     start = time.perf_counter()
     path = Path(path)
+    background = check_dataset(spec, path, threads, dask)
+    created = not path.exists()
     root = _create_or_resume(path, spec)
     report = DatasetReport(path)
     done = set(np.nonzero(root["done"][:] == 1)[0].tolist())
@@ -242,20 +299,26 @@ def run_dataset(spec: DatasetSpec, path, threads: int | None = None, dask: str |
         bar.update(per_run * len(runs))
 
     try:
-        (_run_dask if dask else _run_local)(spec, pending, dask if dask else threads, finish)
+        if dask:
+            _run_dask(spec, pending, dask, finish)
+        else:
+            _run_local(spec, pending, threads, finish, background)
+    except BaseException:
+        if created and not report.computed_chunks:
+            shutil.rmtree(path, ignore_errors=True)
+        raise
     finally:
         bar.close()
     report.wall_s = time.perf_counter() - start
     return report
 
 
-def _run_local(spec: DatasetSpec, pending, threads, finish) -> None:
+def _run_local(spec: DatasetSpec, pending, threads, finish, background=None) -> None:
     """Every pending chunk on this machine, as a sweep's (:func:`..sweep.runner.run_overlapped`): integrated,
-    then acquired through the measurement chain and written."""
+    then acquired through the measurement chain (over ``background``, a MeasuredSignal) and written."""
     from ..sweep.engine import prepare_chunk
     from ..sweep.runner import run_overlapped
 
-    background = load_background(spec)
     run_overlapped(pending, lambda chunk: prepare_chunk(spec.sweep, chunk, states=True),
                    lambda chunk, raw: finish(chunk, acquire_chunk(spec, chunk, raw, background)), threads)
 
@@ -285,8 +348,8 @@ def _run_dask(spec: DatasetSpec, pending, address: str, finish) -> None:
 
 def open_dataset(path, flat: bool = False):
     """The dataset as an xarray Dataset: ``records`` [m/s²] over (swept axes…, snr, seed, time), labels as
-    coordinates with units, ``complete`` per run, the spec (JSON) in the attributes. ``flat``: one dimension
-    ``record`` (the product) instead of the axes, for machine learning."""
+    coordinates with units, ``complete`` per run (a run not complete is NaN, its status -9), the spec (JSON) in
+    the attributes. ``flat``: one dimension ``record`` (the product) instead of the axes, for machine learning."""
     import xarray as xr
     import zarr
 
@@ -302,13 +365,15 @@ def open_dataset(path, flat: bool = False):
     coords["snr"] = ("snr", np.array(spec.snr_db), {"units": "dB"})
     coords["seed"] = ("seed", np.array(spec.seeds))
     coords["time"] = ("time", np.arange(spec.options.n_samples) / spec.options.fs, {"units": "s"})
+    computed = np.repeat(root["done"][:] == 1, spec.chunk_size)[: spec.n_runs]
     data = {}
     for name in ("records", *PER_RECORD, *PER_RUN, "status"):
         a = root[name]
         extra = list(a.metadata.dimension_names[1:])
-        data[name] = (dims + extra, a[:].reshape(shape + a.shape[1:]), dict(a.attrs))
-    complete = np.repeat(root["done"][:], spec.chunk_size)[: spec.n_runs].astype(bool).reshape(shape)
-    data["complete"] = (dims, complete, {"long_name": "run computed and stored"})
+        values = a[:]
+        values[~computed] = a.fill_value  # a chunk cut off before its done flag: its data are not results yet
+        data[name] = (dims + extra, values.reshape(shape + a.shape[1:]), dict(a.attrs))
+    data["complete"] = (dims, computed.reshape(shape), {"long_name": "run computed and stored"})
     attrs = {"bearingsim_dataset": root.attrs["bearingsim_dataset"], "fs_hz": spec.options.fs,
              "sensor": spec.options.sensor, "axes": json.dumps(dims + ["snr", "seed"]),
              "bearingsim_version": root.attrs.get("bearingsim_version", "")}  # fmt: skip

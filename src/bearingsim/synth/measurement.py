@@ -120,7 +120,7 @@ def band_power(x: np.ndarray, fs: float, band: tuple[float, float] | None = None
     x = x - x.mean()
     if band is None:
         return float(np.mean(x * x))
-    lo, hi = _check_band(band, fs)
+    lo, hi = check_band(band, fs)
     X = np.fft.rfft(x)
     f = np.fft.rfftfreq(x.size, 1.0 / fs)
     weight = np.where((f == 0) | ((x.size % 2 == 0) & (f == fs / 2)), 1.0, 2.0)
@@ -128,7 +128,8 @@ def band_power(x: np.ndarray, fs: float, band: tuple[float, float] | None = None
     return float(np.sum(weight[sel] * np.abs(X[sel]) ** 2) / x.size**2)
 
 
-def _check_band(band, fs) -> tuple[float, float]:
+def check_band(band, fs) -> tuple[float, float]:
+    """(low, high) [Hz] of an SNR band, checked: 0 ≤ low < high ≤ fs/2."""
     lo, hi = float(band[0]), float(band[1])
     if not 0 <= lo < hi <= fs / 2:
         raise InputError(f"snr band = [{lo:g}, {hi:g}] Hz must satisfy 0 ≤ low < high ≤ fs/2 = {fs / 2:g} Hz")
@@ -147,7 +148,7 @@ def noise_std(signal: np.ndarray, fs: float, snr_db: float, band: tuple[float, f
     if not -MAX_SNR_DB <= snr_db <= MAX_SNR_DB:
         raise InputError(f"snr = {snr_db:g} dB is outside [-{MAX_SNR_DB:g}, {MAX_SNR_DB:g}] dB: beyond it one of signal "
                          f"and noise is below the other's float64 rounding; for no noise give inf")  # fmt: skip
-    lo, hi = (0.0, fs / 2) if band is None else _check_band(band, fs)
+    lo, hi = (0.0, fs / 2) if band is None else check_band(band, fs)
     p_signal = band_power(signal, fs, band)
     if p_signal == 0.0:
         raise InputError("the noise-free signal has no power in the SNR band: an SNR cannot be set")
