@@ -88,6 +88,9 @@ def test_defect_larger_than_the_race_is_refused():
         bs.Scenario(defects=(bs.Defect("ball", ball=9),))
     with pytest.raises(ValueError, match="location"):
         bs.Defect("cage")
+    # α scales the pit's depth: a negative one (a bump) used to run.
+    with pytest.raises(ValueError, match="defect modulation = -1.0 must be ≥ 0"):
+        bs.Defect("outer", modulation=-1.0)
 
 
 from hypothesis import given, settings  # noqa: E402

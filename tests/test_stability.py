@@ -136,6 +136,17 @@ def test_shooting_refuses_a_guess_that_is_not_a_finite_state(guess):
         shoot(bs.Scenario(clearance=13e-6, rpm=3300), guess=guess)
 
 
+def test_a_tolerance_or_step_that_cannot_work_is_refused():
+    # shoot(tol=-1) ran out its iterations; continue_orbit(step=-1) ended "step size fell below 1e-05".
+    s = bs.Scenario(clearance=13e-6, rpm=3300)
+    with pytest.raises(InputError, match=r"tol = -1.0 m must be a finite number > 0"):
+        shoot(s, tol=-1.0)
+    with pytest.raises(InputError, match=r"step = -1.0 must be a finite number > 0"):
+        continue_orbit(s, step=-1.0)
+    with pytest.raises(InputError, match=r"step = 0.1 must lie in \[min_step, max_step\] = \[1e-05, 0.05\]"):
+        continue_orbit(s, step=0.1)
+
+
 def test_verdict_of_non_finite_multipliers_is_undetermined():
     assert verdict(np.full(4, np.nan + 0j)) == "undetermined"
     assert verdict(np.array([-1.2, 0.5, 0.1, 0.0], dtype=complex)) == "period doubling"

@@ -51,7 +51,7 @@ class Defect:
     ball : int
         Index (0-based) of the ball that carries a ball defect [-].
     modulation : float
-        Amplitude factor α of eqs. (8), (10), (12)–(13) [-]; default 1.
+        Amplitude factor α of eqs. (8), (10), (12)–(13) [-], ≥ 0; default 1.
     """
 
     location: str
@@ -70,7 +70,9 @@ class Defect:
             require_finite("defect position", self.position, "rad")
         if self.amplitude is not None:
             require_nonnegative("defect amplitude", self.amplitude, "m")
-        require_finite("defect modulation", self.modulation)
+        # α scales the pit's depth (h = α·depth, eqs. (8), (10), (12)–(13)): below 0 it would be a bump, which
+        # the pit model is not; 0 switches the impulse off.
+        require_nonnegative("defect modulation", self.modulation)
         if not isinstance(self.ball, int) or self.ball < 0:
             raise InputError(f"defect ball = {self.ball!r} must be a ball index ≥ 0")
 

@@ -163,6 +163,10 @@ def continue_orbit(
     the kernel's Status in ``status``.
     """
     guards.check_continuation(scenario, rpm_start, rpm_end, steps_per_period, n)
+    for name, value in (("step", step), ("max_step", max_step), ("min_step", min_step)):
+        guards.positive(name, value)
+    if not min_step <= step <= max_step:
+        raise InputError(f"step = {step:g} must lie in [min_step, max_step] = [{min_step:g}, {max_step:g}]")
     forcing_period(scenario)  # refuses incommensurate forcing with a clear message
     prob = _Problem(scenario, steps_per_period, n)
     s0 = prob.scenario(rpm_start / LAMBDA)

@@ -176,6 +176,7 @@ def shoot(
         For two-frequency forcing: the denominator bound of the rational approximation (see forcing_period).
     """
     guards.check_shooting(scenario, n, rational, dt, transient, max_iter)
+    guards.positive("tol", tol, "m")  # a tolerance ≤ 0 is never met: the shooting ran out its iterations
     forcing = forcing_period(scenario, rational)
     T = forcing.period * n
     steps = max(64, math.ceil(T / dt))
