@@ -204,3 +204,15 @@ def test_a_synthetic_record_is_read_back_with_its_rate_and_speed(tmp_path, ext):
     assert sig.fs == 12000.0 and sig.rpm == 1797.0 and sig.data.size == rec.data.size
     np.testing.assert_allclose(sig.data, rec.data, rtol=1e-6 if ext == "wav" else 1e-8, atol=1e-12)
     assert read_signal(tmp_path / f"r.{ext}", fs=24000.0, rpm=1700.0).fs == 24000.0  # what is given wins
+
+
+@needs_cwru
+def test_cli_fs_takes_a_unit_as_synth_does(capsys):
+    # diagnose --fs 48kHz was refused (type=float) while synth and dataset take it.
+    from bearingsim.cli import main
+
+    assert main(["diagnose", str(CWRU_DIR / "130.mat"), "--fs", "12kHz", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["diagnosis"] == "outer"
+    with pytest.raises(SystemExit):
+        main(["diagnose", str(CWRU_DIR / "130.mat"), "--fs", "12kg"])
+    assert "is not a frequency (expected a unit convertible to Hz)" in capsys.readouterr().err

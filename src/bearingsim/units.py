@@ -18,6 +18,7 @@ DIMENSIONS = {
     "pressure": "Pa",
     "angle": "rad",
     "speed": "rad/s",
+    "frequency": "Hz",
     "dimensionless": "",
 }
 

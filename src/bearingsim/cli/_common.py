@@ -45,6 +45,23 @@ def rpm_value(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{e}; a plain number is rev/min") from None
 
 
+def rate_value(text: str) -> float:
+    """An argparse type: a sampling rate [Hz] from "48000" (Hz) or with a unit ("48kHz", "12 kHz")."""
+    import argparse
+
+    from bearingsim.errors import InputError
+    from bearingsim.units import to_si
+
+    try:
+        return float(text)
+    except ValueError:
+        pass
+    try:
+        return to_si(text, "frequency", "--fs")
+    except InputError as e:
+        raise argparse.ArgumentTypeError(f"{e}; a plain number is Hz") from None
+
+
 def add_scenario_flags(p, rpm: bool = True) -> None:
     """The positional scenario file and the flags that override it (``--rpm``, ``--clearance``, ``--defect``)."""
     p.add_argument("scenario", nargs="?", help="scenario file (TOML); flags override it")

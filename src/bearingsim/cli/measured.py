@@ -7,7 +7,7 @@ from pathlib import Path
 
 from bearingsim.errors import InputError
 
-from ._common import add_command, add_json_flag, emit_json
+from ._common import add_command, add_json_flag, emit_json, rate_value
 
 
 def _print_validation(rows) -> None:
@@ -224,7 +224,8 @@ def add_parsers(sub) -> None:
                    "default the file's header or the table's nominal speed")
     p.add_argument("--rpm-range", help="LOW:HIGH [rev/min] searched by --rpm auto when the file has no speed; "
                    "default 300:3600 (with a header or nominal speed: ±10 %% around it)")
-    p.add_argument("--fs", type=float, help="sampling rate [Hz]; required unless the file carries it (WAV, CWRU)")
+    p.add_argument("--fs", type=rate_value, help="sampling rate [Hz] (or 48kHz); required unless the file carries "
+                   "it (WAV, CWRU, bearingsim synth's records)")
     p.add_argument("--channel", help="CWRU: DE (default), FE, BA or a variable; MAT: a variable; "
                    "NPY/WAV/text: a 0-based column or a header name")
     p.add_argument("--unit-scale", type=float, default=1.0, help="factor to m/s² (9.80665 for g; CWRU is converted)")
