@@ -20,6 +20,8 @@ from bearingsim.sweep.store import CHECKSUM, StoreDamagedError
 from bearingsim.synth import SynthOptions
 from bearingsim.synth.dataset import DatasetSpec, open_dataset, run_dataset
 
+from .test_stores import _assert_identical
+
 MOST = numba.config.NUMBA_NUM_THREADS
 SWEEP_ARGS = ["--rpm", "1000,1200,1400,1600,1800", "--transient", "0.01s", "--record", "0.05s", "--chunk-size", "2",
               "--quiet"]  # fmt: skip
@@ -43,20 +45,6 @@ def reference(tmp_path_factory):
     path = tmp_path_factory.mktemp("ref") / "ref.zarr"
     run_sweep(_spec(), path, quiet=True)
     return path
-
-
-def _arrays(path) -> dict[str, np.ndarray]:
-    import zarr
-
-    root = zarr.open_group(str(path), mode="r")
-    return {name: root[name][:] for name in sorted(root.array_keys())}
-
-
-def _assert_identical(a, b) -> None:
-    x, y = _arrays(a), _arrays(b)
-    assert x.keys() == y.keys()
-    for name in x:
-        np.testing.assert_array_equal(x[name], y[name], err_msg=name)
 
 
 def _main(argv, capsys) -> tuple[int, str, str]:
