@@ -105,6 +105,22 @@ def test_cli_rpm_takes_a_unit_as_the_scenario_file_does(rpm, capsys):
     assert stop.value.code == 2 and "a plain number is rev/min" in capsys.readouterr().err
 
 
+def test_a_speed_with_a_unit_is_exact_in_rev_per_min():
+    # Through rad/s, "3000 rpm" became 3000.0000000000005 (11 % of the whole speeds to 20000 rev/min were
+    # off by a rounding): a scenario file or a flag with a unit ran a speed other than the plain number's.
+    from bearingsim.cli._common import rpm_value
+    from bearingsim.sweep import parse_range
+    from bearingsim.units import to_rpm
+
+    assert all(to_rpm(f"{r} rpm") == r and to_rpm(f"{r} rev/min") == r for r in range(1, 20001))
+    assert scenario_from_dict({"speed": "3000 rpm"})[0].rpm == 3000.0 and to_rpm("29.5 Hz") == 1770.0
+    assert rpm_value("3000rpm") == 3000.0 and rpm_value("3000") == 3000.0
+    assert parse_range("1000rpm,3000 rpm", "rpm", "rpm").tolist() == [1000.0, 3000.0]
+    assert parse_range("500:5000:10", "rpm", "rpm").tolist() == parse_range("500:5000:10", "rpm").tolist()
+    with pytest.raises(ValueError, match=r"--rpm = '5 m' is not a speed"):
+        parse_range("5 m", "rpm", "rpm")
+
+
 def test_cli_frequencies_json(capsys):
     assert main(["frequencies", "--bearing", "6205", "--rpm", "1750", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -32,8 +32,8 @@ from .defects import Defect
 from .errors import InputError
 from .geometry import Bearing, get_bearing
 from .guards import short
-from .model import RPM, Scenario
-from .units import to_si
+from .model import Scenario
+from .units import to_rpm, to_si
 
 SCENARIO_KEYS = {
     "speed": "speed", "clearance": "length", "mass": "mass", "damping": "damping", "load_x": "force",
@@ -124,10 +124,10 @@ def scenario_from_dict(data: dict, where: str = "scenario") -> tuple[Scenario, S
         # 1750 meant as rev/min would run 9.55× too fast, silently. The file must say which unit it means.
         raise InputError(f"speed = {short(data['speed'])} has no unit: write it with one, e.g. speed = "
                          f"\"{data['speed']} rpm\" (or \"29.2 Hz\", \"183 rad/s\")")  # fmt: skip
-    kw = {k: to_si(v, SCENARIO_KEYS[k], k) for k, v in data.items() if k in SCENARIO_KEYS}
+    kw = {k: to_si(v, SCENARIO_KEYS[k], k) for k, v in data.items() if k in SCENARIO_KEYS and k != "speed"}
     kw.update({k: data[k] for k in TEXT_KEYS if k in data})
-    if "speed" in kw:  # the file speaks units ("1750 rpm", "29.5 Hz"); the Scenario takes rev/min
-        kw["rpm"] = kw.pop("speed") / RPM
+    if "speed" in data:  # the file speaks units ("1750 rpm", "29.5 Hz"); the Scenario takes rev/min, exactly
+        kw["rpm"] = to_rpm(data["speed"], "speed")
     if "bearing" in data:
         b = data["bearing"]
         if isinstance(b, dict):

@@ -96,3 +96,27 @@ def _parse(value: str, kind: str, name: str) -> float:
     if factor > 0 and abs(math.log10(factor) - exponent) < 1e-12:
         return float(q.magnitude) / 10.0**-exponent if exponent < 0 else float(q.magnitude) * 10.0**exponent
     return float(q.magnitude) * float(factor)
+
+
+def to_rpm(value, name: str = "speed") -> float:
+    """A shaft speed in rev/min: a plain number is rev/min; a string with a unit ("1750 rpm", "29.5 Hz",
+    "183 rad/s") is converted straight to rev/min, so that "3000 rpm" is exactly 3000 (through rad/s, as
+    :func:`to_si` goes, 11 % of the whole speeds to 20000 rev/min came back a rounding off, 3000 as
+    3000.0000000000005). Hz is revolutions per second, as in :func:`to_si`."""
+    from .errors import InputError
+    from .guards import short
+
+    if isinstance(value, str):
+        try:
+            value = float(value.strip())
+        except ValueError:
+            pass
+    if not isinstance(value, str):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+            raise InputError(f"{name} = {short(value)} must be a finite number [rev/min] or a string with a unit")
+        return float(value)
+    to_si(value, "speed", name)  # the same checks and messages for a malformed or non-speed value
+    q = _registry().Quantity(value.strip().replace("µ", "u").replace("μ", "u"))
+    if "hertz" in str(q.units):
+        return float(q.to("1/min").magnitude)
+    return float(q.to("rev/min").magnitude)

@@ -27,34 +27,31 @@ def add_json_flag(p) -> None:
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
 
 
-def _plain_or_with_unit(text: str, kind: str, flag: str, plain: str, per_plain: float = 1.0) -> float:
-    """An argparse value: a plain number in ``plain`` units, or a number with a unit (its SI value divided by
-    ``per_plain``, the SI size of one ``plain`` unit); the error names the flag."""
+def _plain_or_with_unit(text: str, convert, plain: str) -> float:
+    """An argparse value: ``convert(text)`` (a plain number in ``plain`` units, or a number with a unit), its
+    InputError turned into argparse's, which names the flag."""
     import argparse
 
     from bearingsim.errors import InputError
-    from bearingsim.units import to_si
 
     try:
-        return float(text)
-    except ValueError:
-        pass
-    try:
-        return to_si(text, kind, flag) / per_plain
+        return convert(text)
     except InputError as e:
         raise argparse.ArgumentTypeError(f"{e}; a plain number is {plain}") from None
 
 
 def rpm_value(text: str) -> float:
     """An argparse type: a shaft speed [rev/min] from "1750" (rev/min), or with a unit ("1750 rpm", "29.2 Hz")."""
-    from bearingsim.model import RPM
+    from bearingsim.units import to_rpm
 
-    return _plain_or_with_unit(text, "speed", "--rpm", "rev/min", RPM)
+    return _plain_or_with_unit(text, lambda t: to_rpm(t, "--rpm"), "rev/min")
 
 
 def rate_value(text: str) -> float:
     """An argparse type: a sampling rate [Hz] from "48000" (Hz) or with a unit ("48kHz", "12 kHz")."""
-    return _plain_or_with_unit(text, "frequency", "--fs", "Hz")
+    from bearingsim.units import to_si
+
+    return _plain_or_with_unit(text, lambda t: to_si(t, "frequency", "--fs"), "Hz")
 
 
 def add_scenario_flags(p, rpm: bool = True) -> None:

@@ -11,7 +11,7 @@ from bearingsim.errors import InputError, IntegrationError
 from ._common import add_command, add_json_flag, add_reading_flag, apply_reading, emit_json, prepare_out_dir, quantity, save_figure_atomic
 
 #: The swept axes: CLI flag (attribute name) → (axis name, quantity kind of its values).
-AXES = {"clearance": ("clearance", "length"), "rpm": ("rpm", None), "load": ("load", "force"),
+AXES = {"clearance": ("clearance", "length"), "rpm": ("rpm", "rpm"), "load": ("load", "force"),
         "defect_size": ("defect_size", "length")}  # fmt: skip
 
 

@@ -44,10 +44,13 @@ def _largest_prime(n: int) -> int:
 
 
 def parse_range(text: str, name: str, kind: str | None = None) -> np.ndarray:
-    """"500:5000:10" (start:stop:step, stop included), "5um,13um,30um" or a single value → array (SI)."""
-    from ..units import to_si
+    """"500:5000:10" (start:stop:step, stop included), "5um,13um,30um" or a single value → array (SI; kind
+    "rpm": rev/min)."""
+    from ..units import to_rpm, to_si
 
-    conv = lambda v: to_si(v, kind or "dimensionless", f"--{name}")  # noqa: E731
+    # kind "rpm": a shaft speed, a plain number in rev/min or with a unit ("1000rpm", "20 Hz"), exactly
+    conv = ((lambda v: to_rpm(v, f"--{name}")) if kind == "rpm" else
+            (lambda v: to_si(v, kind or "dimensionless", f"--{name}")))  # fmt: skip
     text = str(text).strip()
     if not text:
         raise InputError(f"--{name}: empty value; give a list such as 1,2,3 or a range start:stop:step")
