@@ -123,10 +123,13 @@ def test_lyapunov_interval_longer_than_the_average_is_refused_and_a_broken_sum_r
     with pytest.raises(InputError, match=r"interval = 1 s is longer than duration = 0.1 s"):
         lyapunov_spectrum(s, duration=0.1, transient=0.1, interval=1.0)
     # The same collapse of the tangent vectors over one 1-s interval, now within the average: an error.
-    with pytest.raises(ComputationError, match=r"sum to -607.* not the trace -666.667 1/s .*off by 8.9"):
+    with pytest.raises(ComputationError, match=r"sum to -607.* not the trace -666.667 1/s .*off by 59.5 1/s"):
         lyapunov_spectrum(s, duration=1.0, transient=0.0, interval=1.0)
     exps, total, trace = lyapunov_spectrum(s, duration=0.2, transient=0.1, interval=0.2)
     assert total == pytest.approx(trace, rel=1e-6)
+    # Without damping the trace is 0 (a relative test against it could never pass, and divided by zero).
+    exps, total, trace = lyapunov_spectrum(s.replace(damping=0.0), duration=0.2, transient=0.1)
+    assert trace == 0.0 and abs(total) < 1e-6 * np.max(np.abs(exps))
 
 
 @pytest.mark.parametrize("guess", [[np.nan, 0, 0, 0], [0.0, 0.0, 0.0], "x", [0, 0, np.inf, 0]])

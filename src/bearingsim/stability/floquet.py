@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-VERDICTS = ("stable", "critical", "fold", "period doubling", "Neimark–Sacker")
+VERDICTS = ("stable", "critical", "fold", "period doubling", "Neimark–Sacker", "undetermined")
 
 
 def sorted_multipliers(monodromy: np.ndarray) -> np.ndarray:

@@ -72,9 +72,12 @@ def lyapunov_spectrum(scenario: Scenario, duration: float = 1.0, transient: floa
     # The sum equals the trace over every interval (Liouville), to the integration's accuracy: 3e-8–8e-8 of it
     # at dt = 1e-5 in the cases measured. 1 % off means the tangent vectors lost their independence between
     # re-orthonormalisations (a contraction beyond float64's range over one interval): the exponents are wrong.
-    if not abs(total - trace) <= MAX_TRACE_ERROR * abs(trace):
+    # 1 % of the largest |exponent| when that is larger: without damping the trace is 0 and the sum only near it.
+    scale = max(abs(trace), float(np.max(np.abs(exps))))
+    if not abs(total - trace) <= MAX_TRACE_ERROR * scale:
         raise ComputationError(f"the Lyapunov exponents sum to {total:.6g} 1/s, not the trace {trace:.6g} 1/s of "
-                               f"A(t) (off by {abs(total - trace) / abs(trace):.2%}): the tangent vectors collapsed "
-                               f"between re-orthonormalisations {interval:g} s apart; give a shorter interval "
-                               f"(default: one varying-compliance period, {scenario.vc_period:.3g} s)")  # fmt: skip
+                               f"A(t) (off by {abs(total - trace):.3g} 1/s, more than {MAX_TRACE_ERROR:.0%} of "
+                               f"{scale:.3g} 1/s): the tangent vectors collapsed between re-orthonormalisations "
+                               f"{interval:g} s apart; give a shorter interval (default: one varying-compliance "
+                               f"period, {scenario.vc_period:.3g} s)")  # fmt: skip
     return exps, total, trace
