@@ -203,7 +203,23 @@ def test_a_synthetic_record_is_read_back_with_its_rate_and_speed(tmp_path, ext):
     sig = read_signal(tmp_path / f"r.{ext}", unit_scale=9.80665 if ext == "wav" else 1.0)  # WAV holds g
     assert sig.fs == 12000.0 and sig.rpm == 1797.0 and sig.data.size == rec.data.size
     np.testing.assert_allclose(sig.data, rec.data, rtol=1e-6 if ext == "wav" else 1e-8, atol=1e-12)
-    assert read_signal(tmp_path / f"r.{ext}", fs=24000.0, rpm=1700.0).fs == 24000.0  # what is given wins
+    assert sig.fs_source == ("file" if ext in ("wav", "nc") else "file metadata")  # WAV and .nc carry their rate
+    # What is given wins, and is noted where it differs by more than a bin (60/T: 600 rev/min for 0.1 s here)
+    given = read_signal(tmp_path / f"r.{ext}", fs=24000.0, rpm=1000.0)
+    assert (given.fs, given.rpm, given.rpm_source) == (24000.0, 1000.0, "given")
+    assert any("says 1797 rev/min" in n for n in given.notes), given.notes
+
+
+def test_a_synthetic_run_up_leaves_its_speed_to_be_estimated(tmp_path):
+    # Its metadata's rpm is only where the ramp started: not the record's speed.
+    from bearingsim.speed_profile import SpeedProfile
+    from bearingsim.synth import synthesize
+
+    rec = synthesize(bs.Scenario(rpm=1500.0, speed_profile=SpeedProfile("ramp", rpm_end=1800.0, ramp=0.1)),
+                     duration=0.2, transient=0.0)  # fmt: skip
+    rec.save(tmp_path / "r.npy")
+    sig = read_signal(tmp_path / "r.npy")
+    assert sig.fs == 12000.0 and sig.rpm is None and sig.rpm_source == ""
 
 
 @needs_cwru
@@ -216,3 +232,6 @@ def test_cli_fs_takes_a_unit_as_synth_does(capsys):
     with pytest.raises(SystemExit):
         main(["diagnose", str(CWRU_DIR / "130.mat"), "--fs", "12kg"])
     assert "is not a frequency (expected a unit convertible to Hz)" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # pint takes an angle as dimensionless: this was 1000 Hz
+        main(["diagnose", str(CWRU_DIR / "130.mat"), "--fs", "1000 rad/s"])
+    assert "is a rotation speed, not a frequency" in capsys.readouterr().err

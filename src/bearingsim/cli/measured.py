@@ -28,7 +28,8 @@ def cmd_validate(args) -> int:
     """Compare the model with the CWRU measurements (paper §6.2): for each record the theoretical frequency at
     its measured speed, the line found in the measurement and in the simulation, and their errors; a figure per
     record (measured and simulated spectra side by side). A record that is missing, unreadable or another
-    official record by its SHA-256 is skipped with a message; the command exits 1 only when none is left."""
+    official record by its SHA-256 is skipped with a message; when none is left the command stops with an
+    error (exit 2)."""
     from ._common import prepare_out_dir
 
     if args.out:
@@ -57,10 +58,9 @@ def cmd_validate(args) -> int:
             plot_validation(rc).savefig(out / f"validate_{rc.record}.png", dpi=110)
         (out / "validation.json").write_text(json.dumps(rows, indent=2) + "\n")
     if args.json:
-        emit_json(rows)
-    else:
-        _print_validation(rows)
-    return 1 if failures and not rows else 0  # as sweeps: 1 only when nothing could be compared
+        return emit_json(rows)
+    _print_validation(rows)
+    return 0
 
 
 def _attach_features(rows, data_dir) -> None:
@@ -142,7 +142,7 @@ def cmd_diagnose(args) -> int:
     """Which condition measured records show: normal, inner race, outer race, ball, or uncertain, with a
     confidence and the evidence (slip-consistent fault combs in squared envelope spectra, each tested against
     a Gaussian background at a family-wise false-alarm rate of 0.1 %). Files or folders; several are
-    diagnosed in parallel, one row each (--json, --csv). A folder gives its .mat, .npy and .wav files and
+    diagnosed in parallel, one row each (--json, --csv). A folder gives its .mat, .npy, .wav and .nc files and
     the text files (.csv, .tsv, .txt, .dat, .asc) with a line of numbers in their first 50 lines; tables of
     words, such as the official records.csv, are skipped with a message. When some records cannot be
     diagnosed the others are reported with a row saying why; the command exits 1 only when none could be (as
@@ -160,7 +160,7 @@ def cmd_diagnose(args) -> int:
         print(f"{p}: skipped: not a record (a text file without a line of numbers in its first 50 lines)",
               file=sys.stderr)  # fmt: skip
     if not paths:
-        raise InputError(f"no readable records in {' '.join(args.files)} (.mat, .npy, .wav, .csv, .tsv, .txt, …)")
+        raise InputError(f"no readable records in {' '.join(args.files)} (.mat, .npy, .wav, .nc, .csv, .tsv, .txt, …)")
     if len(paths) == 1 and not Path(args.files[0]).is_dir():
         row = diagnose_file(paths[0], options)
         if row["error"]:

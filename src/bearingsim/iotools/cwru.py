@@ -120,13 +120,13 @@ def speed_note(rpm: float, signal: MeasuredSignal) -> str | None:
     record itself (the speed estimator's uncertainty floor is that bin, ``analysis/speed.py``); CWRU's header
     speeds lie within 2 rev/min of the table's nominal ones, so a nominal speed typed for a header is no
     contradiction."""
-    if signal.rpm is None or signal.rpm_source not in ("header", "nominal"):
+    if signal.rpm is None or signal.rpm_source not in ("header", "nominal", "file metadata"):
         return None
     tolerance = 60.0 / signal.duration
     if abs(float(rpm) - signal.rpm) <= tolerance:
         return None
-    own = ("the file's header says" if signal.rpm_source == "header" else
-           f"the official table's nominal speed of record {signal.record} is")  # fmt: skip
+    own = {"header": "the file's header says", "file metadata": "the file's metadata (bearingsim synth) says",
+           "nominal": f"the official table's nominal speed of record {signal.record} is"}[signal.rpm_source]
     return (f"rpm = {float(rpm):g} rev/min given; {own} {signal.rpm:g} rev/min (they differ by more than "
             f"{tolerance:.2g} rev/min, one spectral bin at the shaft rate): check --rpm")  # fmt: skip
 

@@ -6,6 +6,7 @@ anything is computed on them."""
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -122,12 +123,12 @@ def _layout(head: list[str]) -> tuple[str | None, int, list[str] | None, bool] |
 
 
 def looks_like_record(path: str | Path) -> bool:
-    """Whether a file found in a folder is taken as a record: a ``.mat``, ``.npy`` or ``.wav`` file, or a text
+    """Whether a file found in a folder is taken as a record: a ``.mat``, ``.npy``, ``.wav`` or ``.nc`` file, or a text
     file (TEXT_SUFFIXES) with a line of numbers among the first 50 lines that :func:`read_text` reads. A table
     of words (the official ``records.csv``, a list of hashes, notes) has none and is not a signal."""
     path = Path(path)
     suffix = path.suffix.lower()
-    if suffix in (".mat", ".npy", ".wav"):
+    if suffix in (".mat", ".npy", ".wav", ".nc"):
         return True
     if suffix not in TEXT_SUFFIXES:
         return False
@@ -195,9 +196,12 @@ def read_signal(path: str | Path, fs: float | None = None, rpm: float | None = N
         mat_keys = load_mat(path)
         if any(re.fullmatch(r"X\d+_(DE|FE|BA)_time", k) for k in mat_keys):
             meta = _mat_metadata(mat_keys)  # a record of `bearingsim synth` carries its rate
-            if rate is None and "fs_hz" in meta:
+            from_meta = rate is None and "fs_hz" in meta
+            if from_meta:
                 rate = check_rate(meta["fs_hz"], f"fs_hz of {path.name}'s bearingsim_metadata")
             sig = read_cwru(path, "DE" if channel is None else str(channel), fs=rate, mat=mat_keys)
+            if from_meta:
+                sig = replace(sig, fs_source="file metadata")
             return _with(sig, rpm, unit_scale)
         data = _read_generic_mat(path, channel)
     elif suffix == ".npy":
@@ -221,15 +225,15 @@ def read_signal(path: str | Path, fs: float | None = None, rpm: float | None = N
     fs_source = "given" if fs is not None else "file"
     if suffix != ".nc":
         meta = synth_metadata(path)  # `bearingsim synth` writes its rate and speed beside the samples
-        meta_rpm = meta.get("rpm")
+        meta_rpm = _constant_rpm(meta)
         if rate is None and "fs_hz" in meta:
             rate, fs_source = check_rate(meta["fs_hz"], f"fs_hz of {path.name}.json"), "file metadata"
     if rate is None:
         raise DataError(f"{path.name}: this {suffix or 'text'} file does not carry its sampling rate; give --fs HZ")
     data = check_samples(np.asarray(data, dtype=float) * unit_scale, str(path))
-    rpm_source = "given" if rpm is not None else ("file metadata" if meta_rpm is not None else "")
-    return MeasuredSignal(data, rate, _rpm(rpm if rpm is not None else meta_rpm), str(channel if channel is not None
-                          else 0), None, None, str(path), rpm_source, fs_source)  # fmt: skip
+    sig = MeasuredSignal(data, rate, _rpm(meta_rpm), str(channel if channel is not None else 0), None, None,
+                         str(path), "file metadata" if meta_rpm is not None else "", fs_source)  # fmt: skip
+    return _with(sig, rpm, 1.0)  # a given speed wins, noted where it contradicts the metadata's
 
 
 def _mat_metadata(mat_keys: dict) -> dict:
@@ -242,6 +246,22 @@ def _mat_metadata(mat_keys: dict) -> dict:
     except (ValueError, IndexError):
         return {}
     return meta if isinstance(meta, dict) and "bearingsim_version" in meta else {}
+
+
+def _constant_rpm(meta: dict) -> float | None:
+    """The shaft speed [rev/min] of a synth record's metadata, or None when its scenario had a speed profile
+    (a ramp or a fluctuation: ``rpm`` is then only where it started, and the speed is left to be estimated)."""
+    import json
+
+    if meta.get("rpm") is None:
+        return None
+    try:
+        scenario = json.loads(meta["scenario"]) if isinstance(meta.get("scenario"), str) else meta.get("scenario")
+    except ValueError:
+        scenario = None
+    if not isinstance(scenario, dict) or scenario.get("speed_profile") is not None:
+        return None
+    return float(meta["rpm"])
 
 
 def synth_metadata(path: Path) -> dict:
@@ -266,7 +286,7 @@ def _read_synth_netcdf(path: Path) -> tuple[np.ndarray, float | None, float | No
             if "acceleration" not in ds:
                 raise DataError(f"{path}: a NetCDF file without the variable 'acceleration' of bearingsim synth")
             data = np.asarray(ds["acceleration"].values, dtype=float)
-            fs, rpm = ds.attrs.get("fs_hz"), ds.attrs.get("rpm")
+            fs, rpm = ds.attrs.get("fs_hz"), _constant_rpm(dict(ds.attrs))
     except (OSError, ValueError) as e:
         raise DataError(f"{path} is not a readable NetCDF file: {e}") from None
     return data, (None if fs is None else check_rate(float(fs), f"fs_hz of {path.name}")), \
@@ -285,8 +305,6 @@ def _rpm(rpm) -> float | None:
 
 def _with(sig: MeasuredSignal, rpm, unit_scale: float) -> MeasuredSignal:
     """A CWRU signal with the caller's speed and scale (the file is in g, converted already: scale 1 keeps it)."""
-    from dataclasses import replace
-
     out = sig
     if rpm is not None:
         note = speed_note(_rpm(rpm), sig)

@@ -11,7 +11,7 @@ from pathlib import Path
 from ..errors import BAD_INPUT, InputError
 from ..iotools.signals import TEXT_SUFFIXES, looks_like_record
 
-READABLE = (".mat", ".npy", ".wav", *TEXT_SUFFIXES)
+READABLE = (".mat", ".npy", ".wav", ".nc", *TEXT_SUFFIXES)
 COLUMNS = ("record", "channel", "fs_hz", "rpm", "rpm_uncertainty", "rpm_source", "diagnosis", "confidence",
            "main_evidence", "notes", "error")  # fmt: skip
 
