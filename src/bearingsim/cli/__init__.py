@@ -71,14 +71,25 @@ def main(argv=None) -> int:
         print(f"bearingsim {args.command}: error: {msg}", file=sys.stderr)
         return 2
     except BrokenPipeError:
+        if not _stdout_reader_gone():
+            raise  # another pipe (a worker's, a FIFO given as a file): a failure to report, not the reader
         # The reader of the output went away (`bearingsim diagnose … --json | head`): stop quietly, as Unix
         # tools do, with stdout sent to devnull so that Python's flush at exit does not raise again (the
         # recipe of Python's signal documentation).
-        try:
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        except (OSError, ValueError):  # a stdout without a file descriptor (captured): nothing to redirect
-            pass
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1
+
+
+def _stdout_reader_gone() -> bool:
+    """Whether stdout is a pipe whose reading end is closed (poll reports an error on it)."""
+    import select
+
+    try:
+        poller = select.poll()
+        poller.register(sys.stdout.fileno(), select.POLLOUT)
+        return any(ev & (select.POLLERR | select.POLLHUP) for _, ev in poller.poll(0))
+    except (OSError, ValueError, AttributeError):  # no file descriptor (captured output), or no poll
+        return False
 
 
 if __name__ == "__main__":
