@@ -83,6 +83,9 @@ def _parse(value: str, kind: str, name: str) -> float:
         raise InputError(f"{name} = {short(value)}: cannot read the unit ({e or type(e).__name__})") from None
     if not isinstance(q, pint.Quantity) or not isinstance(q.magnitude, numbers.Real):
         raise InputError(f"{name} = {short(value)}: not a number with a unit")
+    if kind == "frequency" and any(w in str(q.units) for w in ("radian", "revolution", "degree", "turn")):
+        # pint takes an angle as dimensionless: 1000 rad/s would be read as 1000 Hz, 48 rpm as 0.8 Hz
+        raise InputError(f"{name} = {short(value)} is a rotation speed, not a frequency: give Hz, e.g. '48 kHz'")
     if kind == "speed" and "hertz" in str(q.units):
         q = q.magnitude * ureg.Quantity(1, q.units).to("Hz").magnitude * ureg("rev/s")
     target = DIMENSIONS[kind]
