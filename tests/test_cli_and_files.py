@@ -90,7 +90,8 @@ def test_cli_stops_quietly_when_its_reader_goes_away(tmp_path):
             "p = c.build_parser(); a = p.parse_args(['frequencies', '--rpm', '1750']); a.func = func\n"
             "c.build_parser = lambda: type('P', (), {'parse_args': lambda self, argv: a})()\n"
             "sys.exit(c.main([]))\n")  # fmt: skip
-    run = subprocess.run(f"{sys.executable} -c \"{code}\" | head -c 10", shell=True, capture_output=True, text=True)
+    run = subprocess.run(f"{sys.executable} -c \"{code}\" | head -c 10", shell=True, capture_output=True, text=True,
+                         check=False)
     assert run.stdout == "x" * 10
     assert "Traceback" not in run.stderr and "BrokenPipe" not in run.stderr, run.stderr
 

@@ -177,11 +177,12 @@ def test_bad_run_arguments(kwargs, message):
     [
         # Both used to run and stop as "ran away … check the stiffness, clearance and load" or "Try a smaller dt",
         # or with a StepTooLargeError about the contact stiffness for x = 1 m.
-        (dict(initial_state=(5e-3, 0.0, 0.0, 0.0)), "rk4", InputError, r"initial_state x = 0.005 m is not inside the "
-         r"runaway limit ±0.001 m"),
+        (dict(initial_state=(5e-3, 0.0, 0.0, 0.0)), "rk4", InputError,
+         r"initial_state x = 0.005 m is not inside the runaway limit ±0.001 m"),
         (dict(initial_state=(1.0, 0.0, 0.0, 0.0)), "newmark", InputError, r"initial_state x = 1 m is not inside"),
-        (dict(damping=1e9), "rk4", StepTooLargeError, r"too large for the damping: \(c/m\)·dt = 1.67e\+04 exceeds "
-         r"the rk4 limit 2.785 on the real axis .* use dt ≤ 1.67e-09 s, or method='newmark'"),
+        (dict(damping=1e9), "rk4", StepTooLargeError,
+         (r"too large for the damping: \(c/m\)·dt = 1.67e\+04 exceeds the rk4 limit 2.785 on the real axis .* "
+          r"use dt ≤ 1.67e-09 s, or method='newmark'")),
     ],
 )
 def test_bad_initial_state_and_damping_are_refused_before_the_run(scenario, method, error, message):
@@ -191,7 +192,9 @@ def test_bad_initial_state_and_damping_are_refused_before_the_run(scenario, meth
 
 def test_rk4_damping_bound_is_its_real_stability_interval():
     # |R(z)| of classical RK4 is 1 at z = −2.7853: the bound sits just inside, and a run at it stays bounded.
-    R = lambda z: 1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24  # noqa: E731
+    def R(z):
+        return 1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24
+
     assert abs(R(-2.785)) < 1 < abs(R(-2.786))
     s = bs.Scenario(damping=2.785 / 1e-5 * 0.6 * 0.999)  # c/m·dt just under the bound
     assert bs.simulate(s, 0.01, 1e-5).status.ok
@@ -207,7 +210,7 @@ def test_rk4_damping_bound_is_its_real_stability_interval():
         (dict(damping=-1.0), "damping"),
         (dict(clearance=5.0), r"clearance = 5.0 m is outside the valid range"),
         # 0.99 mm used to be accepted, and every run stopped as "ran away" with the advice of a smaller dt.
-        (dict(clearance=0.99e-3), r"clearance = 0.00099 m is outside the valid range \[−0.5 mm, 0.5 mm\]"),
+        (dict(clearance=0.99e-3), r"clearance = 0.00099 m is outside the valid range \[−0.9 mm, 0.9 mm\]"),
     ],
 )
 def test_bad_scenario(kwargs, message):

@@ -25,10 +25,12 @@ from .speed_profile import SpeedProfile
 RPM = 2 * math.pi / 60  # rad/s per rev/min
 
 
-#: Largest |clearance| [m]: half the runaway limit of a run (``Options.max_displacement``, 1 mm), so a rotor that
-#: crosses its clearance is still told from a runaway (at 0.99 mm every run stopped as "ran away", with the
-#: advice of a smaller dt); rolling bearings' radial clearances are tens to a few hundred micrometres.
-MAX_CLEARANCE = 0.5e-3
+#: Largest |clearance| [m]: the rotor falls through its clearance and overshoots it onto the balls, and the
+#: sum must stay inside a run's runaway limit (``Options.max_displacement``, 1 mm). The paper's rotor overshoots
+#: by 34–60 µm at 500–5000 rev/min (measured at 0.6–0.9 mm: peaks 0.634–0.96 mm); from 0.95 mm its runs ran
+#: away, every one at 0.99 mm, with the advice of a smaller dt. 0.9 mm leaves that overshoot inside; rolling
+#: bearings' radial clearances are tens to a few hundred micrometres.
+MAX_CLEARANCE = 0.9e-3
 
 
 @dataclass(frozen=True)
@@ -42,7 +44,7 @@ class Scenario:
     rpm : float
         Shaft speed [rev/min], > 0; default 1750. The angular speed is :attr:`omega` [rad/s].
     clearance : float
-        Radial internal clearance γ [m], within ±:data:`MAX_CLEARANCE` (0.5 mm); negative values are a preload.
+        Radial internal clearance γ [m], within ±:data:`MAX_CLEARANCE` (0.9 mm); negative values are a preload.
         Default 0: §6.2 of the paper
         states none, and γ = 0 reproduces its normal-bearing line (1.23 vs 1.36 µm/s at 104.56 Hz).
     mass : float
@@ -119,7 +121,7 @@ class Scenario:
         require_positive("rpm", self.rpm, "rev/min")
         require_finite("clearance", self.clearance, "m")
         if abs(self.clearance) > MAX_CLEARANCE:
-            raise InputError(f"clearance = {self.clearance!r} m is outside the valid range [−0.5 mm, 0.5 mm]; "
+            raise InputError(f"clearance = {self.clearance!r} m is outside the valid range [−0.9 mm, 0.9 mm]; "
                              "give it in metres (5e-6 for 5 µm)")
         require_positive("mass", self.mass, "kg")
         require_nonnegative("damping", self.damping, "N s/m")
