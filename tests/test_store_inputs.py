@@ -116,13 +116,31 @@ def test_cli_reports_a_lost_variable_in_one_line_and_the_same_command_repairs_it
 
 def test_a_store_of_an_older_version_still_opens_without_its_newer_variables(reference, tmp_path):
     # Before the checksums, stores had no chaos01_K, motion type or Lyapunov exponent: read as they are.
+    import zarr
+
     store = tmp_path / "old.zarr"
     shutil.copytree(reference, store)
     for name in (CHECKSUM, "chaos01_K", "largest_lyapunov", "motion_type", "motion_period"):
         shutil.rmtree(store / name)
+    root = zarr.open_group(str(store), mode="r+")
+    del root.attrs["store_format"]  # an older store says no format
     ds = open_sweep(store)
     assert "chaos01_K" not in ds and "motion_type" not in ds
     np.testing.assert_array_equal(ds.peak_to_peak_y.values, open_sweep(reference).peak_to_peak_y.values)
+
+
+def test_a_store_that_lost_its_checksums_too_is_not_taken_for_an_older_one(reference, tmp_path):
+    # Without the format attribute a store that lost chunk_sha256 and a variable looked like an older store:
+    # trusted, the variable silently left out.
+    store = tmp_path / "s.zarr"
+    shutil.copytree(reference, store)
+    for name in (CHECKSUM, "peak_to_peak_x"):
+        shutil.rmtree(store / name)
+    with pytest.raises(StoreDamagedError, match="lost its variable\\(s\\) peak_to_peak_x, chunk_sha256"):
+        open_sweep(store)
+    with pytest.warns(UserWarning, match="recreated, and its 3 finished"):
+        run_sweep(_spec(), store, quiet=True)
+    _assert_identical(store, reference)
 
 
 # --- 3. threads -----------------------------------------------------------------------------------------------

@@ -76,14 +76,14 @@ def _axis_values(name: str, values) -> tuple:
     """One axis's values as a tuple (names for "case", floats for the others), refused when the axis is not a
     list, is empty, or repeats a value (a repeated point would be computed twice and stored as two)."""
     example = "['inner']" if name == "case" else "[1750.0]"
-    try:
-        ndim = np.ndim(values)
-    except ValueError:  # a ragged nesting
-        ndim = -1
-    if isinstance(values, (str, bytes, dict)) or ndim != 1:
-        raise InputError(f"sweep axis {name!r} = {guards.short(values)} must be a list of values, e.g. "
-                         f"{{{name!r}: {example}}} for one point")  # fmt: skip
-    values = list(values)
+    shown = guards.short(values)
+    try:  # any sequence or iterable of single values (a generator too), not a string, a mapping or a scalar
+        values = None if isinstance(values, (str, bytes, dict)) else list(values)
+    except TypeError:
+        values = None
+    if values is None or any(np.ndim(v) != 0 for v in values):
+        raise InputError(f"sweep axis {name!r} = {shown} must be a list of values, e.g. {{{name!r}: {example}}} "
+                         "for one point")  # fmt: skip
     if not values:
         raise InputError(f"sweep axis {name!r} is empty")
     if name == "case":

@@ -65,6 +65,11 @@ def check_store_path(path: str | Path) -> None:
         raise InputError(f"--out = {str(path)!r}: its folder is not writable")
 
 
+#: The store's layout [-]: 2 has every variable of SCALARS and INTEGERS and the chunk checksums (a store of
+#: format 2 that lacks one of them is damaged, never taken for an older one).
+STORE_FORMAT = 2
+
+
 def _array_definitions(spec: SweepSpec) -> dict[str, tuple[dict, dict]]:
     """Every array of the store of ``spec``: name → (create_array's arguments, attributes)."""
     n, c = spec.n_runs, spec.chunk_size
@@ -103,7 +108,9 @@ def missing_arrays(root, spec: SweepSpec) -> list[str]:
     """
     names = set(root.array_keys())
     required = _array_definitions(spec)
-    if CHECKSUM not in names:
+    # A store says its format since STORE_FORMAT 2; one without the attribute but with checksums is of format 2
+    # too. Only a store with neither is older (its checksums cannot merely have been lost).
+    if CHECKSUM not in names and root.attrs.get("store_format", 1) < STORE_FORMAT:
         required = {k: v for k, v in required.items() if k not in (*SCALARS, *INTEGERS, CHECKSUM)}
     return [name for name in required if name not in names]
 
@@ -148,7 +155,7 @@ def create_or_resume(path: str | Path, spec: SweepSpec):
 
     root.attrs.update(
         bearingsim_sweep=spec.to_json(), fingerprint=spec.fingerprint(), chunk_size=spec.chunk_size,
-        n_runs=spec.n_runs, scenario=spec.base.to_json(), bearingsim_version=__version__,
+        n_runs=spec.n_runs, scenario=spec.base.to_json(), bearingsim_version=__version__, store_format=STORE_FORMAT,
     )  # fmt: skip
     return root
 

@@ -173,6 +173,16 @@ def acquire_chunk(spec: DatasetSpec, chunk: int, raw: dict, background=None) -> 
 
 
 # --- the store ----------------------------------------------------------------------------------------------
+def _nothing_done(path: Path) -> bool:
+    """Whether the dataset store at ``path`` holds no finished chunk (False where it cannot be read: kept)."""
+    import zarr
+
+    try:
+        return not np.any(zarr.open_group(str(path), mode="r")["done"][:] == 1)
+    except Exception:  # noqa: BLE001 - zarr raises several types for a damaged folder
+        return False
+
+
 def _create_or_resume(path: Path, spec: DatasetSpec):
     import zarr
 
@@ -304,7 +314,9 @@ def run_dataset(spec: DatasetSpec, path, threads: int | None = None, dask: str |
         else:
             _run_local(spec, pending, threads, finish, background)
     except BaseException:
-        if created and not report.computed_chunks:
+        # Read again: a dataset store has no writer lock, and another run of the same command may have
+        # finished chunks in it meanwhile; only a store holding no finished chunk at all is removed.
+        if created and not report.computed_chunks and _nothing_done(path):
             shutil.rmtree(path, ignore_errors=True)
         raise
     finally:
