@@ -123,9 +123,9 @@ def _layout(head: list[str]) -> tuple[str | None, int, list[str] | None, bool] |
 
 
 def looks_like_record(path: str | Path) -> bool:
-    """Whether a file found in a folder is taken as a record: a ``.mat``, ``.npy``, ``.wav`` or ``.nc`` file, or a text
-    file (TEXT_SUFFIXES) with a line of numbers among the first 50 lines that :func:`read_text` reads. A table
-    of words (the official ``records.csv``, a list of hashes, notes) has none and is not a signal."""
+    """Whether a file found in a folder is taken as a record: a ``.mat``, ``.npy``, ``.wav`` or ``.nc`` file, or
+    a text file (TEXT_SUFFIXES) with a line of numbers among the first 50 lines that :func:`read_text` reads. A
+    table of words (the official ``records.csv``, a list of hashes, notes) has none and is not a signal."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in (".mat", ".npy", ".wav", ".nc"):
@@ -173,11 +173,11 @@ def read_signal(path: str | Path, fs: float | None = None, rpm: float | None = N
     Parameters
     ----------
     path : str or Path
-        ``.mat`` (CWRU: by the official table; else the variable ``channel``), ``.npy``, ``.wav``, or delimited
-        text (``.csv``, ``.tsv``, ``.txt``, ``.dat``, ``.asc``).
+        ``.mat`` (CWRU: by the official table; else the variable ``channel``), ``.npy``, ``.wav``, delimited
+        text (``.csv``, ``.tsv``, ``.txt``, ``.dat``, ``.asc``), or the ``.nc`` of ``bearingsim synth``.
     fs : float, optional
         Sampling rate [Hz]; required unless the file carries it (WAV, an official CWRU record, a text file
-        whose first column is a time axis).
+        whose first column is a time axis, a record of ``bearingsim synth`` with its metadata).
     rpm : float, optional
         Shaft speed [rev/min]; overrides the file's.
     channel : str or int, optional
