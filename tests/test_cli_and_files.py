@@ -122,6 +122,15 @@ def test_a_speed_with_a_unit_is_exact_in_rev_per_min():
         parse_range("5 m", "rpm", "rpm")
 
 
+def test_cli_frequencies_takes_a_geometry_file_as_diagnose_does(tmp_path, capsys):
+    # frequencies --bearing took only catalogue names, while diagnose --bearing takes a geometry TOML.
+    (tmp_path / "g.toml").write_text('[bearing]\nname = "by hand"\nn_balls = 9\nball_diameter = "0.3126 in"\n'
+                                     'pitch_diameter = "1.537 in"\ncontact_angle = "0 deg"\n')  # fmt: skip
+    assert main(["frequencies", "--bearing", str(tmp_path / "g.toml"), "--rpm", "1750", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["bearing"] == "by hand" and out["bpfi_hz"] == pytest.approx(157.94, abs=0.02)
+
+
 def test_cli_frequencies_json(capsys):
     assert main(["frequencies", "--bearing", "6205", "--rpm", "1750", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -235,3 +235,22 @@ def test_cli_fs_takes_a_unit_as_synth_does(capsys):
     with pytest.raises(SystemExit):  # pint takes an angle as dimensionless: this was 1000 Hz
         main(["diagnose", str(CWRU_DIR / "130.mat"), "--fs", "1000 rad/s"])
     assert "is a rotation speed, not a frequency" in capsys.readouterr().err
+
+
+@needs_cwru
+def test_cwru_channel_names_are_not_case_sensitive():
+    # read_cwru(channel="de") was refused as "neither DE/FE/BA nor a variable".
+    lower, upper = read_cwru(CWRU_DIR / "130.mat", channel="de"), read_cwru(CWRU_DIR / "130.mat", channel="DE")
+    assert lower.channel == "DE" and np.array_equal(lower.data, upper.data)
+    assert read_cwru(CWRU_DIR / "130.mat", channel="fe").channel == "FE"
+
+
+@needs_cwru
+def test_diagnose_says_which_bearing_it_tested(tmp_path, capsys):
+    # Neither the text nor the JSON said which geometry's fault frequencies were tested.
+    from bearingsim.cli import main
+
+    assert main(["diagnose", str(CWRU_DIR / "130.mat"), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["bearing"] == "SKF 6205-2RS JEM (CWRU drive end)"
+    assert main(["diagnose", str(CWRU_DIR / "130.mat"), "--bearing", "6203", "--csv", "-"]) == 0
+    assert list(csv.DictReader(capsys.readouterr().out.splitlines()))[0]["bearing"].startswith("SKF 6203")

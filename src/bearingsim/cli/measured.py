@@ -181,7 +181,8 @@ def cmd_diagnose(args) -> int:
                 continue
             pm = f" ± {r['rpm_uncertainty']:.2f}" if r["rpm_uncertainty"] else ""
             print(f"{r['record']}: {r['diagnosis']} (confidence {r['confidence']:.2f}) at {r['rpm']:.1f}{pm} rev/min "
-                  f"({r['rpm_source']}), fs {r['fs_hz']:g} Hz, channel {r['channel']}; {r['main_evidence']}"
+                  f"({r['rpm_source']}), fs {r['fs_hz']:g} Hz, channel {r['channel']}, bearing {r['bearing']}; "
+                  f"{r['main_evidence']}"
                   + (f"\n  note: {r['notes']}" if r["notes"] else ""))  # fmt: skip
     failed = sum(1 for r in rows if r["error"])
     if failed:

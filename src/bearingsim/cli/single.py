@@ -13,11 +13,10 @@ from ._common import (
 
 def cmd_frequencies(args) -> int:
     """Characteristic defect frequencies (Appendix A) of a bearing at a shaft speed, in Hz and as orders."""
-    import bearingsim as bs
-
     from bearingsim import guards
+    from bearingsim.iotools.bearing_file import load_bearing
 
-    bearing = bs.get_bearing(args.bearing)
+    bearing = load_bearing(args.bearing)  # a catalogue name, or a geometry TOML as diagnose takes
     f = bearing.frequencies(guards.positive("--rpm", args.rpm, "rev/min") / 60.0)
     if args.json:
         return emit_json({"bearing": bearing.name, "rpm": args.rpm, "shaft_hz": f.shaft_hz, "ftf_hz": f.ftf_hz,
@@ -84,7 +83,8 @@ def cmd_simulate(args) -> int:
 
 def add_parsers(sub) -> None:
     p = add_command(sub, "frequencies", cmd_frequencies)
-    p.add_argument("--bearing", default="6205", help="catalogue bearing (6205, 6203); default 6205")
+    p.add_argument("--bearing", default="6205", help="catalogue bearing (6205, 6203), or a TOML file with a "
+                   "[bearing] table (n_balls, ball_diameter, pitch_diameter, contact_angle); default 6205")
     p.add_argument("--rpm", type=rpm_value, default=1750.0, help="shaft speed [rev/min] (or 1750rpm, 29.2Hz); "
                    "default 1750")
     add_json_flag(p)

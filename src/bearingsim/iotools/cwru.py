@@ -211,9 +211,10 @@ def read_cwru(record: int | str | Path, channel: str = "DE", data_dir: str | Pat
               fs: float | None = None, mat: dict | None = None) -> MeasuredSignal:  # fmt: skip
     """Read one CWRU ``.mat`` file: an official number (looked up in ``data_dir``) or a path.
 
-    ``channel`` is DE (drive end), FE (fan end), BA (base) or a variable name; g is converted to m/s². The
-    sampling rate comes from the official table (``fs`` [Hz] overrides it and is required for a file that is
-    not an identifiable record); the speed from the file's ``X…RPM`` where present, else the table's nominal.
+    ``channel`` is DE (drive end), FE (fan end), BA (base), in any case, or a variable name; g is converted to
+    m/s². The sampling rate comes from the official table (``fs`` [Hz] overrides it and is required for a file
+    that is not an identifiable record); the speed from the file's ``X…RPM`` where present, else the table's
+    nominal.
     ``mat``: the file's variables, when the caller has read them already.
     """
     from .signals import check_samples
@@ -230,6 +231,8 @@ def read_cwru(record: int | str | Path, channel: str = "DE", data_dir: str | Pat
         if not path.is_file():
             raise FileNotFoundError(f"{path} does not exist or is not a file")
     mat = load_mat(path) if mat is None else mat
+    if isinstance(channel, str) and channel not in mat and channel.upper() in CHANNELS:
+        channel = channel.upper()  # "de" is DE: the channel names are not case-sensitive
     m = re.fullmatch(r"(\d+)\.mat", path.name, re.IGNORECASE)
     key = pick_variable(mat, channel, path, int(m.group(1)) if m else None)
     info, notes = identify(path, mat, key, fs)

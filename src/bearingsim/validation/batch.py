@@ -12,7 +12,7 @@ from ..errors import BAD_INPUT, InputError
 from ..iotools.signals import TEXT_SUFFIXES, looks_like_record
 
 READABLE = (".mat", ".npy", ".wav", ".nc", *TEXT_SUFFIXES)
-COLUMNS = ("record", "channel", "fs_hz", "rpm", "rpm_uncertainty", "rpm_source", "diagnosis", "confidence",
+COLUMNS = ("record", "channel", "bearing", "fs_hz", "rpm", "rpm_uncertainty", "rpm_source", "diagnosis", "confidence",
            "main_evidence", "notes", "error")  # fmt: skip
 
 
@@ -60,7 +60,7 @@ def diagnose_file(path, options: dict) -> dict:
     except BAD_INPUT as e:
         return row | {"diagnosis": "error", "error": str(e)}
     sigma = d.speed.uncertainty_rpm if d.speed is not None and d.rpm_source == "estimated" else None
-    return row | {"channel": sig.channel, "fs_hz": sig.fs, "rpm": d.rpm, "rpm_uncertainty": sigma,
+    return row | {"channel": sig.channel, "bearing": d.bearing, "fs_hz": sig.fs, "rpm": d.rpm, "rpm_uncertainty": sigma,
                   "rpm_source": d.rpm_source, "diagnosis": d.diagnosis, "confidence": d.confidence,
                   "main_evidence": d.main_evidence(), "notes": "; ".join(d.notes), "detail": d.to_dict()}  # fmt: skip
 

@@ -98,6 +98,8 @@ class Diagnosis:
     raw_signatures: dict = field(default_factory=dict)
     power: dict = field(default_factory=dict)
     alpha: float = ALPHA
+    #: The bearing whose frequencies were tested (its name).
+    bearing: str = ""
 
     @property
     def rpm_estimated(self) -> bool:
@@ -105,7 +107,7 @@ class Diagnosis:
 
     def to_dict(self) -> dict:
         return {
-            "diagnosis": self.diagnosis, "confidence": self.confidence, "rpm": self.rpm,
+            "diagnosis": self.diagnosis, "confidence": self.confidence, "bearing": self.bearing, "rpm": self.rpm,
             "rpm_source": self.rpm_source, "leading": self.leading, "alpha": self.alpha,
             "band_hz": [self.band.low, self.band.high], "spectral_kurtosis": self.band.kurtosis,
             "speed_estimate": self.speed.to_dict() if self.speed else None, "notes": list(self.notes),
@@ -406,4 +408,4 @@ def diagnose(signal: MeasuredSignal, bearing: Bearing | str = "6205", rpm: float
     if verdict == "normal":
         conf = min(conf, power["power"], power["p_sk"])
     return Diagnosis(verdict, float(conf), float(speed), source, band, sigs, est, lead, tuple(notes), ev_sigs,
-                     power=power)  # fmt: skip
+                     power=power, bearing=bearing.name)  # fmt: skip
