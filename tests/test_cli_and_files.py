@@ -131,6 +131,21 @@ def test_cli_frequencies_takes_a_geometry_file_as_diagnose_does(tmp_path, capsys
     assert out["bearing"] == "by hand" and out["bpfi_hz"] == pytest.approx(157.94, abs=0.02)
 
 
+def test_cli_simulate_json_says_a_failed_run_in_json(tmp_path, capsys, monkeypatch):
+    # A failed run printed no JSON with --json: a script reading stdout got nothing to parse.
+    from bearingsim.errors import IntegrationError
+    from bearingsim.kernels import Status
+
+    def fails(*args, **kwargs):
+        raise IntegrationError("rk4: displacement ran away at t = 0.0123 s", 0.0123, Status.RUNAWAY)
+
+    monkeypatch.setattr(bs, "simulate", fails)
+    assert main(["simulate", "--no-plots", "--out", str(tmp_path / "o"), "--json"]) == 1
+    captured = capsys.readouterr()
+    out = json.loads(captured.out)
+    assert out["failure_time_s"] == 0.0123 and "ran away" in out["error"] and "failed" in captured.err
+
+
 def test_cli_frequencies_json(capsys):
     assert main(["frequencies", "--bearing", "6205", "--rpm", "1750", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -63,7 +63,12 @@ def cmd_simulate(args) -> int:
         from bearingsim import guards
 
         guards.check_samples(duration, dt, save_every, guards.BYTES_PER_SAMPLE_WITH_FIGURES)
-    traj = bs.simulate(scenario, duration, dt, method, save_every=save_every)
+    try:
+        traj = bs.simulate(scenario, duration, dt, method, save_every=save_every)
+    except bs.IntegrationError as e:
+        if args.json:  # a reader of --json gets JSON either way (and the message on stderr, exit 1)
+            emit_json({"status": str(e.status), "failure_time_s": e.time, "error": str(e), "out": None})
+        raise
     steady = traj.steady_state(settings.transient)
     summary = traj.summary(steady=steady)
     figures = []
