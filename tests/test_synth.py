@@ -144,6 +144,19 @@ def test_bad_options_name_the_parameter():
     assert SynthOptions(snr_db=-300.0, duration=8 / 12000).n_samples == 8
 
 
+def test_a_background_sampled_below_the_record_is_refused_for_what_it_is():
+    # synth --background <a 12 kHz record> --fs 48kHz said "above the simulated rate 12000 Hz: simulate with a
+    # smaller step", blaming the step.
+    from bearingsim.iotools import MeasuredSignal
+    from bearingsim.synth.measurement import background_segment
+
+    bg = MeasuredSignal(data=np.random.default_rng(1).normal(size=24000), fs=12000.0, rpm=None, source="97.mat")
+    with pytest.raises(ValueError, match=r"background record 97.mat is sampled at 12000 Hz, below the record's "
+                                         r"fs = 48000 Hz"):
+        background_segment(bg, 48000.0, 4800, np.random.default_rng(0))
+    assert background_segment(bg, 12000.0, 1200, np.random.default_rng(0)).size == 1200
+
+
 # --- datasets -------------------------------------------------------------------------------------------------
 def _small_spec(**kw):
     return DatasetSpec(axes={"case": ["inner", "ball"], "rpm": [1750.0, 1797.0]}, snr_db=(math.inf, 5.0),

@@ -181,6 +181,10 @@ def _resampled(x: np.ndarray, fs_in: float, fs_out: float) -> np.ndarray:
 def background_segment(measured, fs: float, n: int, rng: np.random.Generator) -> np.ndarray:
     """``n`` samples at ``fs`` [Hz] of a measured record (a :class:`~bearingsim.iotools.MeasuredSignal`,
     m/s²), resampled with the same anti-alias filter, from an offset drawn by ``rng``."""
+    if fs > measured.fs:  # said here: rate_change's own message is about the simulation's step
+        raise InputError(f"the background record {measured.source or ''} is sampled at {measured.fs:g} Hz, below the "
+                         f"record's fs = {fs:g} Hz: it holds nothing above {measured.fs / 2:g} Hz to add; choose "
+                         f"fs ≤ {measured.fs:g} Hz or a background sampled at ≥ {fs:g} Hz")  # fmt: skip
     x = measured.data if measured.fs == fs else _resampled(measured.data, measured.fs, fs)
     if x.size < n:
         raise InputError(f"the background record holds {x.size / fs:.3f} s at {fs:g} Hz, shorter than the "
