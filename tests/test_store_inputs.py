@@ -127,6 +127,23 @@ def test_a_store_of_an_older_version_still_opens_without_its_newer_variables(ref
     ds = open_sweep(store)
     assert "chaos01_K" not in ds and "motion_type" not in ds
     np.testing.assert_array_equal(ds.peak_to_peak_y.values, open_sweep(reference).peak_to_peak_y.values)
+    # Its figures, but for the motion map it has no data for (plot_motion_map raised KeyError on it).
+    from bearingsim.cli import main
+    from bearingsim.plots import plot_motion_map
+
+    with pytest.raises(InputError, match="no 'motion_type' \\(written by an older version\\): the motion map"):
+        plot_motion_map(ds)
+    assert main(["plot-sweep", str(store), "--out", str(tmp_path / "fig")]) == 0
+    assert sorted(p.name for p in (tmp_path / "fig").iterdir()) == ["bifurcation_normal.png", "peak_to_peak_normal.png"]
+
+
+def test_a_figure_of_a_case_the_sweep_has_not_is_refused(reference):
+    # plot_sweep_response(ds, case="ball") on a sweep of other cases raised xarray's KeyError.
+    from bearingsim.plots import plot_sweep_response
+
+    ds = open_sweep(reference).expand_dims(case=["outer"])
+    with pytest.raises(InputError, match="case = 'ball' is not in this sweep; its cases: outer"):
+        plot_sweep_response(ds, case="ball")
 
 
 def test_a_store_that_lost_its_checksums_too_is_not_taken_for_an_older_one(reference, tmp_path):

@@ -157,12 +157,33 @@ def _draw_branch(ax, branch, comp, color="k", label=""):
     return pp
 
 
+def _case(ds, case):
+    """The sweep ``ds`` at one defect ``case`` (all of it without a case axis); a case it has not is refused."""
+    if "case" not in ds.dims:
+        return ds
+    cases = ds["case"].values.tolist()
+    if case not in cases:
+        from .errors import InputError
+
+        raise InputError(f"case = {case!r} is not in this sweep; its cases: {', '.join(map(str, cases))}")
+    return ds.sel(case=case)
+
+
+def _needs(ds, name: str, what: str) -> None:
+    """Refuse a figure of a store that lacks the variable ``name`` (a store of an older version)."""
+    if name not in ds:
+        from .errors import InputError
+
+        raise InputError(f"this sweep store has no {name!r} (written by an older version): {what} cannot be drawn; "
+                         "rerun the sweep into a new store for it")  # fmt: skip
+
+
 def plot_sweep_response(ds, case="normal", branches=None):
     """Peak-to-peak displacement [µm] against shaft speed [rev/min], one row per clearance, horizontal and
     vertical side by side (the paper's Figs. 8, 10, 12, 14), with the characteristic speeds k·f_vc = f_n and,
     when ``branches`` {clearance [m]: Branch} are given, the continued periodic orbits (stable solid,
     unstable dashed)."""
-    sub = ds.sel(case=case) if "case" in ds.dims else ds
+    sub = _case(ds, case)
     clearances = sub["clearance"].values if "clearance" in sub.dims else [None]
     fig = _figure(figsize=(10, 2.8 * len(clearances)), layout="constrained")
     axs = np.atleast_2d(fig.subplots(len(clearances), 2, squeeze=False))
@@ -189,7 +210,7 @@ def plot_sweep_response(ds, case="normal", branches=None):
 
 def plot_bifurcation(ds, case="normal", component="y"):
     """Poincaré samples (every varying-compliance period) of the displacement [µm] against speed."""
-    sub = ds.sel(case=case) if "case" in ds.dims else ds
+    sub = _case(ds, case)
     clearances = sub["clearance"].values if "clearance" in sub.dims else [None]
     fig = _figure(figsize=(8, 2.8 * len(clearances)), layout="constrained")
     axs = np.atleast_1d(fig.subplots(len(clearances), 1, squeeze=False)[:, 0])
@@ -244,7 +265,8 @@ def plot_motion_map(ds, case="normal"):
 
     from .stability.classify import MOTION_NAMES
 
-    sub = ds.sel(case=case) if "case" in ds.dims else ds
+    _needs(ds, "motion_type", "the motion map")
+    sub = _case(ds, case)
     codes = sub["motion_type"].squeeze(drop=True)
     if "clearance" not in codes.dims:
         codes = codes.expand_dims("clearance")

@@ -139,11 +139,16 @@ def cmd_plot_sweep(args) -> int:
                          f"speeds (--rpm); this store has {ds.sizes.get('rpm', 1)}")  # fmt: skip
     cases = ds["case"].values.tolist() if "case" in ds.dims else ["normal"]
     paths = []
+    if "motion_type" not in ds:
+        print(f"bearingsim plot-sweep: note: {args.store} is of an older version, without motion types: no motion "
+              "map", file=sys.stderr)  # fmt: skip
     for case in cases:
-        for name, fig in ((f"peak_to_peak_{case}.png", plot_sweep_response(ds, case)),
-                          (f"bifurcation_{case}.png", plot_bifurcation(ds, case)),
-                          (f"motion_{case}.png", plot_motion_map(ds, case))):  # fmt: skip
-            save_figure_atomic(fig, out / name, dpi=110)
+        figures = [(f"peak_to_peak_{case}.png", lambda c=case: plot_sweep_response(ds, c)),
+                   (f"bifurcation_{case}.png", lambda c=case: plot_bifurcation(ds, c))]
+        if "motion_type" in ds:
+            figures.append((f"motion_{case}.png", lambda c=case: plot_motion_map(ds, c)))
+        for name, draw in figures:
+            save_figure_atomic(draw(), out / name, dpi=110)
             paths.append(str(out / name))
     print("\n".join(paths))
     return 0
