@@ -45,7 +45,8 @@ def lyapunov_spectrum(scenario: Scenario, duration: float = 1.0, transient: floa
     Parameters
     ----------
     duration, transient : float
-        Averaging time and discarded time [s].
+        Averaging time and discarded time [s], each rounded to a whole number of intervals (the average over
+        at least one; an interval longer than ``duration`` is refused).
     interval : float, optional
         Time between re-orthonormalisations [s]; default one varying-compliance period.
     """
