@@ -236,16 +236,25 @@ def read_signal(path: str | Path, fs: float | None = None, rpm: float | None = N
     return _with(sig, rpm, 1.0)  # a given speed wins, noted where it contradicts the metadata's
 
 
-def _mat_metadata(mat_keys: dict) -> dict:
-    """The ``bearingsim_metadata`` JSON text of a .mat record written by ``bearingsim synth``, or {}."""
+def _synth_meta(text: str) -> dict:
+    """The metadata JSON ``text`` of a record written by ``bearingsim synth`` (it has ``bearingsim_version``),
+    or {} for anything else."""
     import json
 
-    raw = mat_keys.get("bearingsim_metadata")
     try:
-        meta = json.loads(str(np.asarray(raw).reshape(-1)[0])) if raw is not None else {}
-    except (ValueError, IndexError):
+        meta = json.loads(text)
+    except ValueError:
         return {}
     return meta if isinstance(meta, dict) and "bearingsim_version" in meta else {}
+
+
+def _mat_metadata(mat_keys: dict) -> dict:
+    """The ``bearingsim_metadata`` text of a .mat record written by ``bearingsim synth``, read, or {}."""
+    raw = mat_keys.get("bearingsim_metadata")
+    try:
+        return _synth_meta(str(np.asarray(raw).reshape(-1)[0])) if raw is not None else {}
+    except IndexError:
+        return {}
 
 
 def _constant_rpm(meta: dict) -> float | None:
@@ -267,14 +276,10 @@ def _constant_rpm(meta: dict) -> float | None:
 def synth_metadata(path: Path) -> dict:
     """The metadata ``bearingsim synth`` wrote beside a .npy, .csv or .wav record (``FILE.json``, with
     ``bearingsim_version``, ``fs_hz`` [Hz] and ``rpm`` [rev/min]), or {} where there is none."""
-    import json
-
-    side = path.with_name(path.name + ".json")
     try:
-        meta = json.loads(side.read_text())
-    except (OSError, ValueError):
+        return _synth_meta(path.with_name(path.name + ".json").read_text())
+    except (OSError, UnicodeDecodeError):
         return {}
-    return meta if isinstance(meta, dict) and "bearingsim_version" in meta else {}
 
 
 def _read_synth_netcdf(path: Path) -> tuple[np.ndarray, float | None, float | None]:
